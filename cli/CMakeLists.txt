@@ -1,0 +1,6 @@
+# The skinbake executable: argument parsing and subcommands; the work happens in lib/.
+add_executable(skinbake
+  main.cpp
+  info_command.cpp
+)
+target_link_libraries(skinbake PRIVATE skinbake_lib CLI11::CLI11)

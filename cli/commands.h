@@ -1,0 +1,17 @@
+// Subcommand registration: each adds itself to the CLI11 app and returns the function that runs
+// it after parsing. A run function returns the process exit code; errors are thrown as
+// skinbake::Error and reported once in main().
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace skinbake::cli {
+
+using RunFunction = std::function<int()>;
+
+// `skinbake info ASSET [--json] [--fps F]`
+RunFunction add_info_command(CLI::App& app);
+
+}  // namespace skinbake::cli

@@ -1,0 +1,34 @@
+#include "import/load_scene.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "import/gltf_import.h"
+
+namespace skinbake {
+
+Scene load_scene(const std::string& path, Diagnostics& diagnostics, const LoadOptions& options) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  Scene scene;
+  if (ext == ".gltf" || ext == ".glb") {
+    scene = import_gltf(path, diagnostics);
+  } else {
+    throw InputError(
+        fmt::format("{}: unsupported asset type '{}' (supported: .gltf, .glb)", path, ext));
+  }
+  const auto& errors = scene.report.errors;
+  if (options.strict && !errors.empty()) {
+    throw InputError(errors.size() == 1
+                         ? errors.front()
+                         : fmt::format("{} (and {} more problems; `skinbake info` lists them)",
+                                       errors.front(), errors.size() - 1));
+  }
+  return scene;
+}
+
+}  // namespace skinbake

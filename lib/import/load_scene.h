@@ -1,0 +1,21 @@
+// Picks the importer for an asset by its file extension.
+#pragma once
+
+#include <string>
+
+#include "core/diagnostics.h"
+#include "scene/scene.h"
+
+namespace skinbake {
+
+struct LoadOptions {
+  // Strict loads throw on the data problems collected in Scene::report.errors (what every
+  // command that skins needs); `info` loads leniently so that it can list them all.
+  bool strict = true;
+};
+
+// Loads an asset (.gltf, .glb) into the neutral scene model. Throws InputError naming the file.
+Scene load_scene(const std::string& path, Diagnostics& diagnostics,
+                 const LoadOptions& options = {});
+
+}  // namespace skinbake

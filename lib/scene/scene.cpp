@@ -1,0 +1,93 @@
+#include "scene/scene.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace skinbake {
+
+glm::mat4 rest_matrix(const LocalTransform& transform) {
+  if (transform.matrix) return *transform.matrix;
+  glm::mat4 m = glm::mat4_cast(transform.rotation);
+  m[0] *= transform.scale.x;
+  m[1] *= transform.scale.y;
+  m[2] *= transform.scale.z;
+  m[3] = glm::vec4(transform.translation, 1.0f);
+  return m;
+}
+
+namespace {
+
+[[noreturn]] void fail(const Scene& scene, const std::string& what) {
+  throw InputError(fmt::format("{}: {}", scene.source, what));
+}
+
+size_t values_per_key(const Channel& channel) {
+  return channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
+}
+
+}  // namespace
+
+void validate_scene(const Scene& scene) {
+  const int node_count = static_cast<int>(scene.nodes.size());
+  for (int i = 0; i < node_count; ++i) {
+    const Node& node = scene.nodes[i];
+    if (node.parent >= i)
+      fail(scene, fmt::format("node {} has parent {} stored after it", i, node.parent));
+    for (int child : node.children)
+      if (child <= i || child >= node_count || scene.nodes[child].parent != i)
+        fail(scene, fmt::format("node {} lists an inconsistent child {}", i, child));
+  }
+  for (size_t s = 0; s < scene.skins.size(); ++s) {
+    const Skin& skin = scene.skins[s];
+    if (skin.inverse_bind.size() != skin.joints.size())
+      fail(scene, fmt::format("skin {} has {} joints but {} inverse bind matrices", s,
+                              skin.joints.size(), skin.inverse_bind.size()));
+    for (int joint : skin.joints)
+      if (joint < 0 || joint >= node_count)
+        fail(scene, fmt::format("skin {} joint {} is not a node", s, joint));
+  }
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const Mesh& mesh = scene.meshes[m];
+    const size_t n = mesh.positions.size();
+    auto check_size = [&](size_t size, const char* what) {
+      if (size != 0 && size != n)
+        fail(scene, fmt::format("mesh '{}' has {} {} for {} positions", mesh.name, size, what, n));
+    };
+    check_size(mesh.normals.size(), "normals");
+    check_size(mesh.uv0.size(), "uvs");
+    check_size(mesh.colors.size(), "colours");
+    if (mesh.indices.size() % 3 != 0)
+      fail(scene, fmt::format("mesh '{}' index count is not a multiple of 3", mesh.name));
+    for (std::uint32_t index : mesh.indices)
+      if (index >= n)
+        fail(scene,
+             fmt::format("mesh '{}' index {} is out of range ({} vertices)", mesh.name, index, n));
+    if (mesh.node < -1 || mesh.node >= node_count)
+      fail(scene, fmt::format("mesh '{}' node is out of range", mesh.name));
+    if (mesh.skinned()) {
+      if (mesh.skin >= static_cast<int>(scene.skins.size()))
+        fail(scene, fmt::format("mesh '{}' refers to a missing skin {}", mesh.name, mesh.skin));
+      if (mesh.joints.size() != n || mesh.weights.size() != n)
+        fail(scene, fmt::format("mesh '{}' has influences for {} of {} vertices", mesh.name,
+                                mesh.joints.size(), n));
+    }
+  }
+  for (const Clip& clip : scene.clips) {
+    for (const Channel& channel : clip.channels) {
+      if (channel.node < 0 || channel.node >= node_count)
+        fail(scene, fmt::format("clip '{}' animates a missing node {}", clip.name, channel.node));
+      if (channel.times.empty())
+        fail(scene, fmt::format("clip '{}' has a channel without keys", clip.name));
+      if (channel.values.size() != channel.times.size() * values_per_key(channel))
+        fail(scene, fmt::format("clip '{}' channel on node {} has {} values for {} keys", clip.name,
+                                channel.node, channel.values.size(), channel.times.size()));
+      for (size_t k = 1; k < channel.times.size(); ++k)
+        if (!(channel.times[k] > channel.times[k - 1]))
+          fail(scene, fmt::format("clip '{}' channel on node {} has key times that do not increase",
+                                  clip.name, channel.node));
+    }
+  }
+}
+
+}  // namespace skinbake
