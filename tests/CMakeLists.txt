@@ -1,1 +1,37 @@
+# Unit tests (tests/unit mirrors lib/) and end-to-end tests that drive the real binary (tests/e2e).
+include(GoogleTest)
 
+set(SKINBAKE_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
+    "Third-party test assets (tests that need them skip when the folder is absent)")
+
+add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp)
+target_include_directories(skinbake_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(skinbake_test_support PUBLIC
+  SKINBAKE_SHARED_ASSETS="${SKINBAKE_SHARED_ASSETS}"
+  SKINBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SKINBAKE_BINARY="$<TARGET_FILE:skinbake>"
+  SKINBAKE_MAKE_TUBE="$<TARGET_FILE:make_tube>")
+target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authoring GTest::gtest GTest::gtest_main)
+
+set(UNIT_TESTS
+  unit/scene_test.cpp
+  unit/import_gltf_accessor_test.cpp
+  unit/import_gltf_import_test.cpp
+  unit/import_gltf_bad_input_test.cpp
+  unit/import_influence_packing_test.cpp
+  unit/import_shared_gltf_assets_test.cpp
+  unit/anim_sampler_test.cpp
+  unit/anim_pose_test.cpp
+  unit/anim_frame_range_test.cpp
+  unit/skin_skin_weights_test.cpp
+  unit/skin_cpu_skinner_test.cpp
+  unit/report_scene_info_test.cpp
+)
+add_executable(unit_tests ${UNIT_TESTS})
+target_link_libraries(unit_tests PRIVATE skinbake_test_support TinyGLTF::TinyGLTF)
+gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/example_test.cpp)
+target_link_libraries(e2e_tests PRIVATE skinbake_test_support)
+add_dependencies(e2e_tests skinbake make_tube)
+gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,183 @@
+#include "support/broken_assets.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "gltf_builder.h"
+
+namespace skinbake::test {
+namespace {
+
+using authoring::GltfBuilder;
+
+GltfBuilder valid_rig() {
+  GltfBuilder b;
+  const int root = b.add_node("root");
+  const int child = b.add_node("child", root);
+  b.model.nodes[child].translation = {0, 1, 0};
+  tinygltf::Skin skin;
+  skin.joints = {root, child};
+  glm::mat4 ib1(1.0f);
+  ib1[3] = glm::vec4(0, -1, 0, 1);
+  skin.inverseBindMatrices = b.add_mat4({glm::mat4(1.0f), ib1});
+  b.model.skins.push_back(skin);
+  tinygltf::Primitive prim;
+  prim.attributes["POSITION"] = b.add_vec3({{0, 0, 0}, {1, 1, 0}, {0, 2, 0}}, true);
+  prim.attributes["JOINTS_0"] = b.add_joints_u8({{0, 0, 0, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}});
+  prim.attributes["WEIGHTS_0"] = b.add_vec4({{1, 0, 0, 0}, {0.5f, 0.5f, 0, 0}, {1, 0, 0, 0}});
+  prim.indices = b.add_indices({0, 1, 2});
+  tinygltf::Mesh mesh;
+  mesh.name = "rig";
+  mesh.primitives.push_back(prim);
+  b.model.meshes.push_back(mesh);
+  const int node = b.add_node("skinned");
+  b.model.nodes[node].mesh = 0;
+  b.model.nodes[node].skin = 0;
+  tinygltf::Animation anim;
+  tinygltf::AnimationSampler sampler;
+  sampler.input = b.add_floats({0.0f, 1.0f});
+  sampler.output = b.add_vec4({{0, 0, 0, 1}, {0, 0.7071068f, 0, 0.7071068f}});
+  anim.samplers.push_back(sampler);
+  tinygltf::AnimationChannel channel;
+  channel.sampler = 0;
+  channel.target_node = child;
+  channel.target_path = "rotation";
+  anim.channels.push_back(channel);
+  b.model.animations.push_back(anim);
+  return b;
+}
+
+// Writes the valid rig as .gltf, then lets `edit` change its JSON.
+void write_edited(const std::filesystem::path& path,
+                  const std::function<void(nlohmann::json&)>& edit) {
+  valid_rig().write(path.string());
+  nlohmann::json j;
+  std::ifstream(path) >> j;
+  edit(j);
+  std::ofstream(path) << j.dump(1);
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// Rewrites the buffer's bytes: decode, let `edit` change them, encode again.
+void write_with_buffer(const std::filesystem::path& path,
+                       const std::function<void(GltfBuilder&)>& edit) {
+  GltfBuilder b = valid_rig();
+  edit(b);
+  b.write(path.string());
+}
+
+int accessor_of(const GltfBuilder& b, const char* attribute) {
+  return b.model.meshes[0].primitives[0].attributes.at(attribute);
+}
+
+void poke_float(GltfBuilder& b, int accessor, size_t element, float value) {
+  const auto& a = b.model.accessors[accessor];
+  const auto& view = b.model.bufferViews[a.bufferView];
+  std::memcpy(&b.model.buffers[0].data[view.byteOffset + a.byteOffset + element * sizeof(float)],
+              &value, sizeof(float));
+}
+
+}  // namespace
+
+void write_valid_rig(const std::filesystem::path& path, bool binary) {
+  valid_rig().write(path.string(), binary);
+}
+
+std::vector<BrokenAsset> broken_assets() {
+  return {
+      {"MissingFile", "missing.gltf", [](const std::filesystem::path&) {}, "no such file"},
+      {"NotGltf", "notes.gltf",
+       [](const std::filesystem::path& p) { write_text(p, "these are my notes\n"); },
+       "not a readable glTF file"},
+      {"TruncatedGlb", "truncated.glb",
+       [](const std::filesystem::path& p) {
+         valid_rig().write(p.string(), true);
+         std::filesystem::resize_file(p, std::filesystem::file_size(p) / 2);
+       },
+       "not a readable glTF binary"},
+      {"InvalidJson", "invalid.gltf",
+       [](const std::filesystem::path& p) {
+         valid_rig().write(p.string());
+         std::ifstream in(p);
+         std::stringstream s;
+         s << in.rdbuf();
+         const std::string text = s.str();
+         write_text(p, text.substr(0, text.size() - 20));
+       },
+       "not a readable glTF file"},
+      {"AccessorPastItsBuffer", "past.gltf",
+       [](const std::filesystem::path& p) {
+         write_edited(p, [](nlohmann::json& j) {
+           const int a = j["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+           j["accessors"][a]["count"] = 1000;
+         });
+       },
+       "run past the end of bufferView"},
+      {"BufferViewPastItsBuffer", "view.gltf",
+       [](const std::filesystem::path& p) {
+         write_edited(p, [](nlohmann::json& j) { j["bufferViews"][0]["byteLength"] = 1 << 20; });
+       },
+       "bufferView"},
+      {"JointIndexPastTheSkin", "joint.gltf",
+       [](const std::filesystem::path& p) {
+         write_with_buffer(p, [](GltfBuilder& b) {
+           const auto& a = b.model.accessors[accessor_of(b, "JOINTS_0")];
+           b.model.buffers[0].data[b.model.bufferViews[a.bufferView].byteOffset + 4 * 2] =
+               7;  // vertex 2, slot 0
+         });
+       },
+       "uses joint 7 but the skin has 2 joints"},
+      {"NanWeights", "nan.gltf",
+       [](const std::filesystem::path& p) {
+         write_with_buffer(p, [](GltfBuilder& b) {
+           poke_float(b, accessor_of(b, "WEIGHTS_0"), 5, std::numeric_limits<float>::quiet_NaN());
+         });
+       },
+       "WEIGHTS_0 of mesh 0 ('rig') primitive 0): element 1 is not finite"},
+      {"IndexPastTheVertices", "index.gltf",
+       [](const std::filesystem::path& p) {
+         write_with_buffer(p, [](GltfBuilder& b) {
+           const auto& a = b.model.accessors[b.model.meshes[0].primitives[0].indices];
+           b.model.buffers[0].data[b.model.bufferViews[a.bufferView].byteOffset + 4] = 99;
+         });
+       },
+       "index 99 is out of range"},
+      {"NodeCycle", "cycle.gltf",
+       [](const std::filesystem::path& p) {
+         write_edited(p, [](nlohmann::json& j) { j["nodes"][1]["children"] = {0}; });
+       },
+       "reached twice"},
+      {"TooFewInverseBindMatrices", "ibm.gltf",
+       [](const std::filesystem::path& p) {
+         write_edited(p, [](nlohmann::json& j) {
+           const int a = j["skins"][0]["inverseBindMatrices"];
+           j["accessors"][a]["count"] = 1;
+         });
+       },
+       "1 matrices for 2 joints"},
+      {"AnimationOutputCountMismatch", "keys.gltf",
+       [](const std::filesystem::path& p) {
+         write_edited(p, [](nlohmann::json& j) {
+           const int a = j["animations"][0]["samplers"][0]["output"];
+           j["accessors"][a]["count"] = 1;
+         });
+       },
+       "1 values for 2 keys"},
+      {"MissingSkin", "skin.gltf",
+       [](const std::filesystem::path& p) {
+         write_edited(p, [](nlohmann::json& j) { j["nodes"][2]["skin"] = 5; });
+       },
+       "skin"},
+      {"UnsupportedExtension", "rig.blend",
+       [](const std::filesystem::path& p) { write_text(p, "BLENDER"); }, "unsupported asset type"},
+  };
+}
+
+}  // namespace skinbake::test

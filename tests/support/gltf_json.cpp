@@ -1,0 +1,62 @@
+#include "support/gltf_json.h"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <set>
+#include <stdexcept>
+
+namespace skinbake::test {
+
+nlohmann::json read_gltf_json(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() >= 20 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
+    // GLB: 12-byte header, then the JSON chunk (length, type "JSON", data).
+    std::uint32_t length = 0;
+    std::memcpy(&length, bytes.data() + 12, 4);
+    return nlohmann::json::parse(bytes.begin() + 20, bytes.begin() + 20 + length);
+  }
+  return nlohmann::json::parse(bytes.begin(), bytes.end());
+}
+
+GltfCounts count_gltf(const nlohmann::json& gltf) {
+  GltfCounts counts;
+  std::vector<int> roots;
+  if (gltf.contains("scenes")) {
+    const int scene = gltf.value("scene", 0);
+    roots = gltf["scenes"][scene].value("nodes", std::vector<int>{});
+  }
+  std::set<int> skins;
+  std::function<void(int)> visit = [&](int n) {
+    const auto& node = gltf["nodes"][n];
+    if (node.contains("mesh")) {
+      for (const auto& prim : gltf["meshes"][node["mesh"].get<int>()]["primitives"]) {
+        if (prim.value("mode", 4) < 4) continue;  // points and lines are skipped
+        ++counts.primitives;
+        counts.vertices +=
+            gltf["accessors"][prim["attributes"]["POSITION"].get<int>()]["count"].get<size_t>();
+      }
+      if (node.contains("skin")) skins.insert(node["skin"].get<int>());
+    }
+    for (int c : node.value("children", std::vector<int>{})) visit(c);
+  };
+  for (int r : roots) visit(r);
+  for (int s : skins) counts.skin_joints.push_back(gltf["skins"][s]["joints"].size());
+  counts.animations = gltf.contains("animations") ? gltf["animations"].size() : 0;
+  return counts;
+}
+
+std::vector<std::filesystem::path> gltf_files_under(const std::filesystem::path& folder) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".gltf" || ext == ".glb") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace skinbake::test

@@ -1,0 +1,20 @@
+// Runs a program (no shell) and captures its exit code, stdout and stderr, for end-to-end tests.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace skinbake::test {
+
+struct CommandResult {
+  int exit_code = -1;  // -1 when killed by a signal
+  std::string out;
+  std::string err;
+};
+
+CommandResult run_command(const std::vector<std::string>& argv);
+
+// run_command({skinbake_binary(), args...})
+CommandResult run_skinbake(const std::vector<std::string>& args);
+
+}  // namespace skinbake::test

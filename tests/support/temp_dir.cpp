@@ -1,0 +1,21 @@
+#include "support/temp_dir.h"
+
+#include <stdexcept>
+#include <string>
+
+#include <stdlib.h>
+
+namespace skinbake::test {
+
+TempDir::TempDir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "skinbake-test-XXXXXX").string();
+  if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+  path_ = pattern;
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
+}
+
+}  // namespace skinbake::test
