@@ -11,7 +11,7 @@ namespace skinbake::cli {
 
 using RunFunction = std::function<int()>;
 
-// `skinbake info ASSET [--json] [--fps F]`
+// `skinbake info ASSET [--json] [--clip C] [--fps F] [--frames A-B]`
 RunFunction add_info_command(CLI::App& app);
 
 }  // namespace skinbake::cli

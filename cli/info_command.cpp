@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "core/error.h"
+#include "frame_options.h"
 #include "import/load_scene.h"
 #include "report/scene_info.h"
 
@@ -14,22 +15,23 @@ RunFunction add_info_command(CLI::App& app) {
   struct Options {
     std::string asset;
     bool json = false;
-    double fps = 30.0;
+    FrameOptions frames;
   };
   auto options = std::make_shared<Options>();
-  CLI::App* cmd =
-      app.add_subcommand("info", "Describe an asset: meshes, skins, joint tree, clips, warnings");
+  CLI::App* cmd = app.add_subcommand("info",
+                                     "Describe an asset: meshes, skins, joint tree, clips, the "
+                                     "frames a command would step, warnings");
   cmd->add_option("asset", options->asset, "glTF (.gltf/.glb) asset")->required();
   cmd->add_flag("--json", options->json, "Print the report as JSON (schema in README)");
-  cmd->add_option("--fps", options->fps, "Frame rate used for each clip's frame range")
-      ->capture_default_str();
+  add_frame_options(*cmd, options->frames);
 
   return [cmd, options]() -> int {
     if (!cmd->parsed()) return -1;
     Diagnostics diagnostics;
     // Lenient load: list every data problem instead of stopping at the first.
     const Scene scene = load_scene(options->asset, diagnostics, LoadOptions{.strict = false});
-    const nlohmann::json info = scene_info(scene, diagnostics, options->fps);
+    const FrameSelection selection = select_frames(scene, options->frames);
+    const nlohmann::json info = scene_info(scene, diagnostics, selection);
     std::cout << (options->json ? info.dump(2) + "\n" : format_scene_info(info)) << std::flush;
     if (!scene.report.errors.empty()) {
       throw InputError(fmt::format("{} ({} problem{} listed in the report)",

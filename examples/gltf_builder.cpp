@@ -112,14 +112,14 @@ int GltfBuilder::add_node(const std::string& name, int parent) {
   return index;
 }
 
-void GltfBuilder::write(const std::string& path, bool binary) {
+void GltfBuilder::write(const std::string& path, bool binary, bool embed_images) {
   model.buffers[0].uri.clear();
   for (auto& mesh : model.meshes)
     for (auto& prim : mesh.primitives)
       if (prim.mode < 0)
         prim.mode = TINYGLTF_MODE_TRIANGLES;  // tinygltf's "unset" is not valid glTF
   tinygltf::TinyGLTF writer;
-  if (!writer.WriteGltfSceneToFile(&model, path, /*embedImages=*/true, /*embedBuffers=*/true,
+  if (!writer.WriteGltfSceneToFile(&model, path, embed_images, /*embedBuffers=*/true,
                                    /*prettyPrint=*/!binary, /*writeBinary=*/binary))
     throw std::runtime_error("could not write " + path);
 }

@@ -36,8 +36,9 @@ struct GltfBuilder {
   int add_node(const std::string& name,
                int parent = -1);  // appends to parent's children (or scene 0)
 
-  // Writes .gltf (buffers embedded as data URIs) or .glb; throws std::runtime_error on failure.
-  void write(const std::string& path, bool binary = false);
+  // Writes .gltf (buffers embedded as data URIs) or .glb; images are embedded unless told not
+  // to (then they stay references to their `uri`). Throws std::runtime_error on failure.
+  void write(const std::string& path, bool binary = false, bool embed_images = true);
 };
 
 }  // namespace skinbake::authoring

@@ -63,4 +63,13 @@ FrameRange frame_range(double duration, double fps, const std::string& spec) {
   return range;
 }
 
+FrameSelection select_frames(const Scene& scene, const std::string& clip, double fps,
+                             const std::string& frames) {
+  FrameSelection selection;
+  selection.clip = select_clip(scene, clip);
+  const double duration = selection.clip ? scene.clips[*selection.clip].duration : 0.0;
+  selection.range = frame_range(duration, fps, frames);
+  return selection;
+}
+
 }  // namespace skinbake

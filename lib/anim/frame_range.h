@@ -26,4 +26,13 @@ struct FrameRange {
 // the frame on the last key included. Throws InputError for a malformed spec or fps <= 0.
 FrameRange frame_range(double duration, double fps, const std::string& spec);
 
+// What a command steps: the selected clip (nullopt: the rest pose, one frame unless `frames`
+// says otherwise) and its frames. Combines select_clip() and frame_range().
+struct FrameSelection {
+  std::optional<int> clip;
+  FrameRange range;
+};
+FrameSelection select_frames(const Scene& scene, const std::string& clip, double fps,
+                             const std::string& frames);
+
 }  // namespace skinbake

@@ -58,8 +58,13 @@ tinygltf::Model load_model(const std::string& path, Diagnostics& diagnostics) {
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
                          : loader.LoadASCIIFromFile(&model, &err, &warn, path);
   std::istringstream warnings(warn);
-  for (std::string line; std::getline(warnings, line);)
-    if (!line.empty()) diagnostics.warn(fmt::format("{}: {}", path, first_line(line)));
+  for (std::string line; std::getline(warnings, line);) {
+    // Missing image files are reported once, in our words, by import_images().
+    const bool missing_image = line.rfind("File not found", 0) == 0 ||
+                               line.rfind("Failed to load external 'uri' for image", 0) == 0;
+    if (!line.empty() && !missing_image)
+      diagnostics.warn(fmt::format("{}: {}", path, first_line(line)));
+  }
   if (!ok) {
     const std::string reason = err.empty() ? "unknown tinygltf error" : first_line(err);
     throw InputError(fmt::format("{}: not a readable {}: {}", path,
@@ -445,6 +450,11 @@ void Importer::import_images() {
     if (src.uri.rfind("data:", 0) != 0) image.uri = src.uri;
     image.mime_type = src.mimeType;
     image.encoded = src.image;
+    if (image.encoded.empty())
+      diagnostics.warn(fmt::format(
+          "{}: image {} ('{}') could not be read; materials using it get their base colour "
+          "factor alone",
+          path, i, src.uri.empty() ? src.name : src.uri));
     scene.images.push_back(std::move(image));
   }
 }

@@ -143,7 +143,9 @@ nlohmann::json clip_info(const Clip& clip, size_t index, double fps) {
 
 }  // namespace
 
-nlohmann::json scene_info(const Scene& scene, const Diagnostics& diagnostics, double fps) {
+nlohmann::json scene_info(const Scene& scene, const Diagnostics& diagnostics,
+                          const FrameSelection& selection) {
+  const double fps = selection.range.fps;
   nlohmann::json info;
   std::vector<std::string> warnings = diagnostics.warnings;
   info["schema"] = "skinbake-info/1";
@@ -172,6 +174,17 @@ nlohmann::json scene_info(const Scene& scene, const Diagnostics& diagnostics, do
   for (size_t i = 0; i < scene.clips.size(); ++i)
     clips.push_back(clip_info(scene.clips[i], i, fps));
   info["clips"] = clips;
+
+  const FrameRange& range = selection.range;
+  info["selection"] = {
+      {"clip", selection.clip ? nlohmann::json(*selection.clip) : nlohmann::json(nullptr)},
+      {"clip_name", selection.clip ? scene.clips[*selection.clip].name : ""},
+      {"fps", fps},
+      {"first", range.first},
+      {"last", range.last},
+      {"count", range.count()},
+      {"first_time", range.time(range.first)},
+      {"last_time", range.time(range.last)}};
 
   const ImportReport& report = scene.report;
   info["max_influences_in_file"] = report.max_influences_in_file;
@@ -239,6 +252,16 @@ std::string format_scene_info(const nlohmann::json& info) {
                      c["keys"].get<size_t>(), interpolations, c["frames"]["first"].get<int>(),
                      c["frames"]["last"].get<int>(), c["frames"]["fps"].get<double>()));
   }
+  const auto& sel = info["selection"];
+  line("");
+  const std::string clip = sel["clip"].is_null()
+                               ? "the rest pose"
+                               : fmt::format("clip {} '{}'", sel["clip"].get<int>(),
+                                             sel["clip_name"].get<std::string>());
+  line(fmt::format(
+      "Frames to step: {}, frames {}-{} ({} frames at {:g} fps, t = {:.4g} .. {:.4g} s)", clip,
+      sel["first"].get<int>(), sel["last"].get<int>(), sel["count"].get<int>(),
+      sel["fps"].get<double>(), sel["first_time"].get<double>(), sel["last_time"].get<double>()));
   if (!info["warnings"].empty()) {
     line("");
     line("Warnings:");

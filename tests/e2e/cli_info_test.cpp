@@ -101,6 +101,27 @@ TEST(CliUsage, BadUsageExitsTwo) {
   EXPECT_NE(fps.err.find("--fps"), std::string::npos) << fps.err;
 }
 
+TEST(CliInfo, FrameOptionsSelectClipAndFrames) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  const std::string fox = (test::shared_assets() / "gltf/Fox/Fox.glb").string();
+  auto r = run_skinbake({"info", "--json", fox, "--clip", "Walk", "--fps", "24"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  nlohmann::json sel = nlohmann::json::parse(r.out)["selection"];
+  EXPECT_EQ(sel["clip"], 1);
+  EXPECT_EQ(sel["last"], 17);  // Walk lasts 0.7083 s: 17.0 frames at 24 fps, the last one included
+  r = run_skinbake({"info", "--json", fox, "--clip", "2", "--frames", "5-9"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  sel = nlohmann::json::parse(r.out)["selection"];
+  EXPECT_EQ(sel["clip_name"], "Run");
+  EXPECT_EQ(sel["count"], 5);
+  EXPECT_DOUBLE_EQ(sel["first_time"].get<double>(), 5.0 / 30.0);
+  r = run_skinbake({"info", fox, "--clip", "Dance"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no clip 'Dance' (clips: 0 'Survey', 1 'Walk', 2 'Run')"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(run_skinbake({"info", fox, "--frames", "9-5"}).exit_code, 2);
+}
+
 TEST(CliUsage, HelpAndVersionExitZero) {
   const auto help = run_skinbake({"--help"});
   EXPECT_EQ(help.exit_code, 0);

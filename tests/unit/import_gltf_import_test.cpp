@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -358,6 +359,44 @@ TEST(GltfImport, SeveralPrimitivesSkinsAndTheDefaultScene) {
   expect_vec3(v[2].positions[0], {3, 0, 1});
   ASSERT_EQ(diagnostics.warnings.size(), 1u);
   EXPECT_NE(diagnostics.warnings[0].find("morph targets"), std::string::npos);
+}
+
+TEST(GltfImport, BaseColourTexturesStayEncodedAndMissingOnesWarn) {
+  test::TempDir dir;
+  RigFile rig;
+  tinygltf::Material material;
+  material.pbrMetallicRoughness.baseColorFactor = {0.5, 0.25, 1.0, 1.0};
+  material.pbrMetallicRoughness.baseColorTexture.index = 0;
+  rig.b.model.materials.push_back(material);
+  rig.b.model.meshes[0].primitives[0].material = 0;
+  tinygltf::Texture texture;
+  texture.source = 0;
+  rig.b.model.textures.push_back(texture);
+  tinygltf::Image image;
+  image.uri = "skin.png";
+  rig.b.model.images.push_back(image);
+  const std::string path = (dir / "textured.gltf").string();
+  rig.b.write(path, /*binary=*/false, /*embed_images=*/false);  // the image stays an external file
+
+  {
+    Diagnostics diagnostics;  // the image file is absent: a warning, and the factor alone
+    const Scene scene = import_gltf(path, diagnostics);
+    ASSERT_EQ(scene.images.size(), 1u);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_TRUE(scene.images[0].encoded.empty());
+    EXPECT_EQ(scene.images[0].uri, "skin.png");
+    EXPECT_EQ(scene.meshes[0].material.base_color_texture, 0);
+    EXPECT_EQ(scene.meshes[0].material.base_color_factor, glm::vec4(0.5f, 0.25f, 1.0f, 1.0f));
+    ASSERT_EQ(diagnostics.warnings.size(), 1u);
+    EXPECT_NE(diagnostics.warnings[0].find("skin.png"), std::string::npos)
+        << diagnostics.warnings[0];
+  }
+  const std::string bytes = "\x89PNG not really decoded here";
+  std::ofstream(dir / "skin.png", std::ios::binary) << bytes;
+  Diagnostics diagnostics;
+  const Scene scene = import_gltf(path, diagnostics);
+  EXPECT_TRUE(diagnostics.warnings.empty());
+  EXPECT_EQ(std::string(scene.images[0].encoded.begin(), scene.images[0].encoded.end()), bytes);
 }
 
 }  // namespace

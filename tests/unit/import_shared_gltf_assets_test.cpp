@@ -77,6 +77,12 @@ TEST(SharedGltfAssets, KnownTraitsAreSeen) {
   const Scene cesium =
       load_scene((test::shared_assets() / "gltf/CesiumMan/CesiumMan.gltf").string(), d);
   EXPECT_EQ(normalize_weights(cesium.meshes[0]).not_normalized, 210);  // SOURCES.md: 210 vertices
+  // Its texture is a JPEG in a data URI: kept encoded, with its JPEG magic.
+  const int texture = cesium.meshes[0].material.base_color_texture;
+  ASSERT_GE(texture, 0);
+  ASSERT_GT(cesium.images.at(texture).encoded.size(), 1000u);
+  EXPECT_EQ(cesium.images[texture].encoded[0], 0xFF);
+  EXPECT_EQ(cesium.images[texture].encoded[1], 0xD8);
   const Scene figure =
       load_scene((test::shared_assets() / "gltf/RiggedFigure/RiggedFigure.gltf").string(), d);
   EXPECT_EQ(normalize_weights(figure.meshes[0]).not_normalized, 31);  // SOURCES.md: 31 vertices
@@ -84,6 +90,9 @@ TEST(SharedGltfAssets, KnownTraitsAreSeen) {
   ASSERT_EQ(fox.clips.size(), 3u);
   EXPECT_EQ(fox.clips[1].name, "Walk");
   EXPECT_NEAR(fox.clips[0].duration, 3.417, 1e-3);
+  // Fox's texture is a PNG in a bufferView.
+  ASSERT_GE(fox.meshes[0].material.base_color_texture, 0);
+  EXPECT_EQ(fox.images.at(fox.meshes[0].material.base_color_texture).encoded.at(1), 'P');
   const Scene quad =
       load_scene((test::shared_assets() / "gltf/simple_skin/quad_skin.glb").string(), d);
   EXPECT_GT(quad.report.max_influences_in_file, 8);

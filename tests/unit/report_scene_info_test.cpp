@@ -45,7 +45,8 @@ Scene small_scene() {
 }
 
 TEST(SceneInfo, JsonHoldsTheDocumentedFields) {
-  const nlohmann::json info = scene_info(small_scene(), Diagnostics{}, 24.0);
+  const nlohmann::json info =
+      scene_info(small_scene(), Diagnostics{}, FrameSelection{0, frame_range(1.0, 24.0, "")});
   EXPECT_EQ(info["schema"], "skinbake-info/1");
   EXPECT_EQ(info["vertices"], 2);
   EXPECT_EQ(info["triangles"], 1);
@@ -64,6 +65,8 @@ TEST(SceneInfo, JsonHoldsTheDocumentedFields) {
   EXPECT_EQ(clip["keys"], 2);
   EXPECT_EQ(clip["interpolations"], nlohmann::json::array({"STEP"}));
   EXPECT_EQ(clip["frames"]["last"], 24);
+  EXPECT_EQ(info["selection"]["count"], 25);
+  EXPECT_EQ(info["selection"]["clip_name"], "walk");
   // Warnings: weights not normalized, more than 4 influences, a joint that skins nothing.
   const std::string warnings = info["warnings"].dump();
   EXPECT_NE(warnings.find("do not sum to 1"), std::string::npos) << warnings;
@@ -72,7 +75,8 @@ TEST(SceneInfo, JsonHoldsTheDocumentedFields) {
 }
 
 TEST(SceneInfo, TextShowsTheJointTreeAndWarnings) {
-  const std::string text = format_scene_info(scene_info(small_scene(), Diagnostics{}, 30.0));
+  const std::string text = format_scene_info(
+      scene_info(small_scene(), Diagnostics{}, FrameSelection{0, frame_range(1.0, 30.0, "")}));
   EXPECT_NE(text.find("[0] hips\n"), std::string::npos) << text;
   EXPECT_NE(text.find("  [1] spine\n"), std::string::npos) << text;
   EXPECT_NE(text.find("[2] unused_tip  (skins no vertex)"), std::string::npos) << text;
@@ -80,6 +84,10 @@ TEST(SceneInfo, TextShowsTheJointTreeAndWarnings) {
             std::string::npos)
       << text;
   EXPECT_NE(text.find("Warnings:"), std::string::npos) << text;
+  EXPECT_NE(
+      text.find("Frames to step: clip 0 'walk', frames 0-30 (31 frames at 30 fps, t = 0 .. 1 s)"),
+      std::string::npos)
+      << text;
 }
 
 }  // namespace
