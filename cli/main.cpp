@@ -11,7 +11,7 @@
 
 int main(int argc, char** argv) {
   using skinbake::ExitCode;
-  CLI::App app{"skinbake: bake skinned animations (glTF) to images and vertex caches, headless"};
+  CLI::App app{"skinbake: headless batch baker for skinned, animated assets (glTF 2.0)"};
   app.set_version_flag("--version", skinbake::kVersion);
   app.require_subcommand(1);
   std::vector<skinbake::cli::RunFunction> commands = {skinbake::cli::add_info_command(app)};
