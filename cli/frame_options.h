@@ -10,12 +10,13 @@
 namespace skinbake::cli {
 
 struct FrameOptions {
-  std::string clip;    // name or index; empty = the first clip
+  std::string clip;  // name or index; empty = the first clip
   double fps = 30.0;
   std::string frames;  // "A-B" inclusive, "A", or empty = 0 .. last key
 };
 
-// Registers --clip, --fps and --frames on `cmd`, writing into `options` (which must outlive parsing).
+// Registers --clip, --fps and --frames on `cmd`, writing into `options` (which must outlive
+// parsing).
 void add_frame_options(CLI::App& cmd, FrameOptions& options);
 
 // The clip and frames the options select in `scene` (throws InputError for a bad choice).

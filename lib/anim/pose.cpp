@@ -4,12 +4,7 @@ namespace skinbake {
 
 glm::dmat4 local_matrix(const NodePose& pose) {
   if (pose.use_matrix) return pose.matrix;
-  glm::dmat4 m = glm::mat4_cast(pose.rotation);
-  m[0] *= pose.scale.x;
-  m[1] *= pose.scale.y;
-  m[2] *= pose.scale.z;
-  m[3] = glm::dvec4(pose.translation, 1.0);
-  return m;
+  return trs_matrix(pose.translation, pose.rotation, pose.scale);
 }
 
 std::vector<glm::dmat4> global_matrices(const Scene& scene, const Pose& pose) {

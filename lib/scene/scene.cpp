@@ -8,12 +8,7 @@ namespace skinbake {
 
 glm::mat4 rest_matrix(const LocalTransform& transform) {
   if (transform.matrix) return *transform.matrix;
-  glm::mat4 m = glm::mat4_cast(transform.rotation);
-  m[0] *= transform.scale.x;
-  m[1] *= transform.scale.y;
-  m[2] *= transform.scale.z;
-  m[3] = glm::vec4(transform.translation, 1.0f);
-  return m;
+  return trs_matrix(transform.translation, transform.rotation, transform.scale);
 }
 
 namespace {

@@ -121,6 +121,18 @@ struct Scene {
   ImportReport report;
 };
 
+// T * R * S in float or double: the one place where local transforms are composed.
+template <typename T, glm::qualifier Q>
+glm::mat<4, 4, T, Q> trs_matrix(const glm::vec<3, T, Q>& t, const glm::qua<T, Q>& r,
+                                const glm::vec<3, T, Q>& s) {
+  glm::mat<4, 4, T, Q> m = glm::mat4_cast(r);
+  m[0] *= s.x;
+  m[1] *= s.y;
+  m[2] *= s.z;
+  m[3] = glm::vec<4, T, Q>(t, T(1));
+  return m;
+}
+
 // The rest local matrix of a node (its matrix, or T * R * S).
 glm::mat4 rest_matrix(const LocalTransform& transform);
 

@@ -1,6 +1,4 @@
 // The bundled example is what its generator makes, byte for byte, and it animates.
-#include <fstream>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -14,20 +12,13 @@
 namespace skinbake {
 namespace {
 
-std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 const std::filesystem::path kTube = test::source_dir() / "examples/tube/tube.gltf";
 
 TEST(Example, RegeneratesByteForByte) {
   test::TempDir dir;
   const auto r = test::run_command({test::make_tube_binary(), (dir / "tube.gltf").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(slurp(dir / "tube.gltf") == slurp(kTube))
+  EXPECT_TRUE(test::read_file(dir / "tube.gltf") == test::read_file(kTube))
       << "examples/tube/tube.gltf is stale: run examples/regenerate.sh";
 }
 

@@ -1,7 +1,8 @@
-// A fresh temporary folder per test, removed when it goes out of scope.
+// A fresh temporary folder per test, removed when it goes out of scope, and reading files back.
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 namespace skinbake::test {
 
@@ -17,5 +18,8 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The whole content of a file ("" when it cannot be read).
+std::string read_file(const std::filesystem::path& path);
 
 }  // namespace skinbake::test
