@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config git ca-certificates python3
   clang-format
   libtinygltf-dev libstb-dev nlohmann-json3-dev
-  libassimp-dev
+  libassimp-dev libpugixml-dev
   libglm-dev
   libopenimageio-dev openimageio-tools
   libegl-dev libegl1-mesa-dev libgl-dev libosmesa6-dev libgl1-mesa-dri libglx-mesa0

@@ -28,7 +28,7 @@ set(UNIT_TESTS
   unit/report_scene_info_test.cpp
 )
 add_executable(unit_tests ${UNIT_TESTS})
-target_link_libraries(unit_tests PRIVATE skinbake_test_support TinyGLTF::TinyGLTF)
+target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(e2e_tests e2e/cli_info_test.cpp e2e/example_test.cpp)

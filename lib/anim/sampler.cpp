@@ -14,10 +14,45 @@ bool same_time(double t, double key) {
   return std::abs(t - key) <= 4.0 * FLT_EPSILON * std::max(1.0, std::abs(key));
 }
 
+// Where a time falls among a channel's keys: exactly on key k (k1 == k), or between keys k and
+// k1 = k + 1 at fraction s. Times past the ends are held or wrapped here; linear extrapolation
+// is left to the caller (outside = true).
+struct KeySpan {
+  size_t k = 0, k1 = 0;
+  double s = 0.0;
+  bool outside = false;  // before the first or after the last key, with kLinear extrapolation
+};
+
+KeySpan locate(const Channel& channel, double t) {
+  const std::vector<float>& times = channel.times;
+  const size_t n = times.size();
+  const double first = times.front(), last = times.back();
+  const bool before = t < first && !same_time(t, first), after = t > last && !same_time(t, last);
+  if ((before || after) && n > 1) {
+    const Extrapolation mode = before ? channel.before : channel.after;
+    if (mode == Extrapolation::kLinear)
+      return KeySpan{before ? 0 : n - 2, before ? 1 : n - 1, 0.0, true};
+    if (mode == Extrapolation::kRepeat) {
+      const double period = last - first;
+      t = first + (t - first) - period * std::floor((t - first) / period);
+    }
+  }
+  if (t <= first || same_time(t, first)) return KeySpan{0, 0};
+  if (t >= last || same_time(t, last)) return KeySpan{n - 1, n - 1};
+  // times[k] <= t < times[k + 1]
+  const size_t k = static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t,
+                                                        [](double a, float b) { return a < b; }) -
+                                       times.begin()) -
+                   1;
+  if (same_time(t, times[k])) return KeySpan{k, k};
+  if (same_time(t, times[k + 1])) return KeySpan{k + 1, k + 1};
+  return KeySpan{k, k + 1, (t - times[k]) / (double(times[k + 1]) - times[k])};
+}
+
 glm::dvec4 key_value(const Channel& channel, size_t k) {
-  const size_t stride = channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
-  const size_t offset = channel.interpolation == Interpolation::kCubicSpline ? 1 : 0;
-  return glm::dvec4(channel.values[k * stride + offset]);
+  if (channel.interpolation == Interpolation::kCubicSpline)
+    return glm::dvec4(channel.values[3 * k + 1]);
+  return glm::dvec4(channel.values[k]);
 }
 
 glm::dvec4 normalized_quat(const glm::dvec4& q) {
@@ -25,11 +60,8 @@ glm::dvec4 normalized_quat(const glm::dvec4& q) {
   return length > 0.0 ? q / length : glm::dvec4(0.0, 0.0, 0.0, 1.0);
 }
 
-glm::dvec4 finish(const Channel& channel, const glm::dvec4& v) {
-  return channel.path == ChannelPath::kRotation ? normalized_quat(v) : v;
-}
-
-// Shortest-path spherical interpolation of unit quaternions stored as (x, y, z, w).
+// Spherical interpolation of unit quaternions stored as (x, y, z, w), along the shorter arc;
+// s outside [0, 1] extrapolates along the same great circle.
 glm::dvec4 slerp(glm::dvec4 a, glm::dvec4 b, double s) {
   double cos_theta = glm::dot(a, b);
   if (cos_theta < 0.0) {  // q and -q are the same rotation: take the short way round
@@ -39,51 +71,57 @@ glm::dvec4 slerp(glm::dvec4 a, glm::dvec4 b, double s) {
   if (cos_theta > 1.0 - 1e-9)
     return normalized_quat(a + s * (b - a));  // nearly equal: lerp is exact enough
   const double theta = std::acos(std::min(cos_theta, 1.0));
-  const double sin_theta = std::sin(theta);
-  return normalized_quat((std::sin((1.0 - s) * theta) * a + std::sin(s * theta) * b) / sin_theta);
+  return normalized_quat((std::sin((1.0 - s) * theta) * a + std::sin(s * theta) * b) /
+                         std::sin(theta));
+}
+
+glm::dvec4 cubic(const Channel& channel, const KeySpan& span) {
+  const double dt = double(channel.times[span.k1]) - channel.times[span.k];
+  const glm::dvec4 v0 = glm::dvec4(channel.values[3 * span.k + 1]);
+  const glm::dvec4 b0 = glm::dvec4(channel.values[3 * span.k + 2]);  // out-tangent of k
+  const glm::dvec4 a1 = glm::dvec4(channel.values[3 * span.k1]);     // in-tangent of k + 1
+  const glm::dvec4 v1 = glm::dvec4(channel.values[3 * span.k1 + 1]);
+  const double s = span.s, s2 = s * s, s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * v0 + dt * (s3 - 2 * s2 + s) * b0 + (-2 * s3 + 3 * s2) * v1 +
+         dt * (s3 - s2) * a1;
+}
+
+glm::dmat4 matrix_key(const Channel& channel, size_t k) {
+  return glm::dmat4(glm::dvec4(channel.values[4 * k]), glm::dvec4(channel.values[4 * k + 1]),
+                    glm::dvec4(channel.values[4 * k + 2]), glm::dvec4(channel.values[4 * k + 3]));
 }
 
 }  // namespace
 
 glm::dvec4 sample_channel(const Channel& channel, double t) {
-  const std::vector<float>& times = channel.times;
-  const size_t n = times.size();
-  if (t <= times.front() || same_time(t, times.front()))
-    return finish(channel, key_value(channel, 0));
-  if (t >= times.back() || same_time(t, times.back()))
-    return finish(channel, key_value(channel, n - 1));
-
-  // times[k] <= t < times[k + 1]
-  const size_t k = static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t,
-                                                        [](double a, float b) { return a < b; }) -
-                                       times.begin()) -
-                   1;
-  if (same_time(t, times[k])) return finish(channel, key_value(channel, k));
-  if (same_time(t, times[k + 1])) return finish(channel, key_value(channel, k + 1));
-
-  const double t0 = times[k], t1 = times[k + 1];
-  const double dt = t1 - t0;
-  const double s = (t - t0) / dt;
+  KeySpan span = locate(channel, t);
   const bool rotation = channel.path == ChannelPath::kRotation;
-  switch (channel.interpolation) {
-    case Interpolation::kStep:
-      return finish(channel, key_value(channel, k));
-    case Interpolation::kLinear: {
-      const glm::dvec4 a = key_value(channel, k), b = key_value(channel, k + 1);
-      return rotation ? slerp(normalized_quat(a), normalized_quat(b), s) : a + s * (b - a);
-    }
-    case Interpolation::kCubicSpline: {
-      const glm::dvec4 v0 = glm::dvec4(channel.values[3 * k + 1]);
-      const glm::dvec4 b0 = glm::dvec4(channel.values[3 * k + 2]);    // out-tangent of k
-      const glm::dvec4 a1 = glm::dvec4(channel.values[3 * (k + 1)]);  // in-tangent of k + 1
-      const glm::dvec4 v1 = glm::dvec4(channel.values[3 * (k + 1) + 1]);
-      const double s2 = s * s, s3 = s2 * s;
-      const glm::dvec4 v = (2 * s3 - 3 * s2 + 1) * v0 + dt * (s3 - 2 * s2 + s) * b0 +
-                           (-2 * s3 + 3 * s2) * v1 + dt * (s3 - s2) * a1;
-      return finish(channel, v);
-    }
+  if (span.outside) {  // linear extrapolation through the two end keys
+    const double t0 = channel.times[span.k], t1 = channel.times[span.k1];
+    const double s = (t - t0) / (t1 - t0);
+    const glm::dvec4 a = key_value(channel, span.k), b = key_value(channel, span.k1);
+    return rotation ? slerp(normalized_quat(a), normalized_quat(b), s) : a + s * (b - a);
   }
-  return key_value(channel, k);
+  glm::dvec4 v;
+  if (span.k == span.k1 || channel.interpolation == Interpolation::kStep) {
+    v = key_value(channel, span.k);
+  } else if (channel.interpolation == Interpolation::kLinear) {
+    const glm::dvec4 a = key_value(channel, span.k), b = key_value(channel, span.k1);
+    v = rotation ? slerp(normalized_quat(a), normalized_quat(b), span.s) : a + span.s * (b - a);
+  } else {
+    v = cubic(channel, span);
+  }
+  return rotation ? normalized_quat(v) : v;
+}
+
+glm::dmat4 sample_matrix_channel(const Channel& channel, double t) {
+  const KeySpan span = locate(channel, t);
+  if (span.outside)
+    return matrix_key(channel, t < channel.times.front() ? 0 : channel.times.size() - 1);
+  if (span.k == span.k1 || channel.interpolation == Interpolation::kStep)
+    return matrix_key(channel, span.k);
+  const glm::dmat4 a = matrix_key(channel, span.k), b = matrix_key(channel, span.k1);
+  return a + (b - a) * span.s;
 }
 
 Pose rest_pose(const Scene& scene) {
@@ -104,7 +142,9 @@ Pose rest_pose(const Scene& scene) {
 
 Pose sample_clip(const Scene& scene, const Clip& clip, double t) {
   Pose pose = rest_pose(scene);
+  // Matrix channels replace the whole transform; apply them after TRS channels so they win.
   for (const Channel& channel : clip.channels) {
+    if (channel.path == ChannelPath::kMatrix) continue;
     NodePose& p = pose[channel.node];
     p.use_matrix = false;  // an animated node is driven by its (decomposed) TRS
     const glm::dvec4 v = sample_channel(channel, t);
@@ -118,7 +158,14 @@ Pose sample_clip(const Scene& scene, const Clip& clip, double t) {
       case ChannelPath::kScale:
         p.scale = glm::dvec3(v);
         break;
+      case ChannelPath::kMatrix:
+        break;
     }
+  }
+  for (const Channel& channel : clip.channels) {
+    if (channel.path != ChannelPath::kMatrix) continue;
+    pose[channel.node].use_matrix = true;
+    pose[channel.node].matrix = sample_matrix_channel(channel, t);
   }
   return pose;
 }

@@ -1,5 +1,6 @@
 // Keyframe sampling as the glTF 2.0 spec defines it (STEP, LINEAR with shortest-path slerp,
-// CUBICSPLINE Hermite), in double precision, giving each node's local TRS at a time t.
+// CUBICSPLINE Hermite), plus COLLADA matrix channels, in double precision, giving each node's
+// local transform at a time t.
 #pragma once
 
 #include <vector>
@@ -28,6 +29,10 @@ using Pose = std::vector<NodePose>;
 // (x, y, z, w) for rotation. Times before the first key give the first key, after the last the
 // last; a time within float32 rounding of a key time gives that key's value exactly.
 glm::dvec4 sample_channel(const Channel& channel, double t);
+
+// Value of a kMatrix channel at time t: element-wise linear interpolation between keys (COLLADA's
+// LINEAR sampler), STEP holds; the same clamping and key snapping as sample_channel.
+glm::dmat4 sample_matrix_channel(const Channel& channel, double t);
 
 // Every node at its rest transform.
 Pose rest_pose(const Scene& scene);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "import/assimp_import.h"
 #include "import/gltf_import.h"
 
 namespace skinbake {
@@ -17,9 +18,13 @@ Scene load_scene(const std::string& path, Diagnostics& diagnostics, const LoadOp
   Scene scene;
   if (ext == ".gltf" || ext == ".glb") {
     scene = import_gltf(path, diagnostics);
+  } else if (ext == ".dae" || ext == ".zae" || ext == ".fbx" || is_assimp_extension(ext)) {
+    scene = import_assimp(path, diagnostics);
   } else {
     throw InputError(
-        fmt::format("{}: unsupported asset type '{}' (supported: .gltf, .glb)", path, ext));
+        fmt::format("{}: unsupported asset type '{}' (supported: .gltf, .glb, .dae, .zae, .fbx and "
+                    "what else Assimp reads)",
+                    path, ext.empty() ? "no extension" : ext));
   }
   const auto& errors = scene.report.errors;
   if (options.strict && !errors.empty()) {

@@ -14,7 +14,8 @@ struct LoadOptions {
   bool strict = true;
 };
 
-// Loads an asset (.gltf, .glb) into the neutral scene model. Throws InputError naming the file.
+// Loads an asset (.gltf, .glb; .dae, .fbx and the rest through Assimp) into the neutral scene
+// model. Throws InputError naming the file.
 Scene load_scene(const std::string& path, Diagnostics& diagnostics,
                  const LoadOptions& options = {});
 

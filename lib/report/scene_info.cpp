@@ -194,6 +194,15 @@ nlohmann::json scene_info(const Scene& scene, const Diagnostics& diagnostics,
         "{} vertices had more than {} influences: kept the {} largest, dropped {} "
         "(renormalized)",
         report.vertices_over_limit, kMaxInfluences, kMaxInfluences, report.dropped_influences));
+  info["matrix_tracks"] = {{"count", report.matrix_tracks},
+                           {"assimp_wrong", report.matrix_tracks_assimp_wrong},
+                           {"assimp_max_error", report.matrix_tracks_assimp_error}};
+  if (report.matrix_tracks_assimp_wrong)
+    warnings.push_back(fmt::format(
+        "{} of {} matrix-animated joints: Assimp's decomposed keys differ from the file's "
+        "matrices (up to {:.3g} relative); the file's matrices are used",
+        report.matrix_tracks_assimp_wrong, report.matrix_tracks,
+        report.matrix_tracks_assimp_error));
   info["warnings"] = warnings;
   info["errors"] = report.errors;
   return info;

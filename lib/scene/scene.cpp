@@ -18,6 +18,7 @@ namespace {
 }
 
 size_t values_per_key(const Channel& channel) {
+  if (channel.path == ChannelPath::kMatrix) return 4;
   return channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
 }
 
@@ -72,6 +73,9 @@ void validate_scene(const Scene& scene) {
     for (const Channel& channel : clip.channels) {
       if (channel.node < 0 || channel.node >= node_count)
         fail(scene, fmt::format("clip '{}' animates a missing node {}", clip.name, channel.node));
+      if (channel.path == ChannelPath::kMatrix &&
+          channel.interpolation == Interpolation::kCubicSpline)
+        fail(scene, fmt::format("clip '{}' has a cubic matrix channel", clip.name));
       if (channel.times.empty())
         fail(scene, fmt::format("clip '{}' has a channel without keys", clip.name));
       if (channel.values.size() != channel.times.size() * values_per_key(channel))

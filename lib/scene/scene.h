@@ -83,8 +83,13 @@ struct Mesh {
   bool skinned() const { return skin >= 0; }
 };
 
-enum class ChannelPath { kTranslation, kRotation, kScale };
+// kMatrix replaces the whole local transform (COLLADA <matrix> channels, sampled element-wise as
+// COLLADA's LINEAR sampler defines); glTF never uses it.
+enum class ChannelPath { kTranslation, kRotation, kScale, kMatrix };
 enum class Interpolation { kStep, kLinear, kCubicSpline };
+// What a channel does outside its keys. glTF (and SPEC.md) always hold the end keys; Assimp
+// channels may ask to extrapolate or repeat (aiNodeAnim::mPreState / mPostState).
+enum class Extrapolation { kHold, kLinear, kRepeat };
 
 // Keyframes of one property of one node.
 struct Channel {
@@ -92,9 +97,12 @@ struct Channel {
   ChannelPath path = ChannelPath::kTranslation;
   Interpolation interpolation = Interpolation::kLinear;
   std::vector<float> times;  // seconds, strictly increasing
-  // Translation/scale use xyz; rotation uses xyzw (quaternion, as in glTF).
-  // kCubicSpline holds three values per key in glTF order: in-tangent, value, out-tangent.
+  // Translation/scale use xyz; rotation uses xyzw (quaternion, as in glTF); a matrix key is four
+  // values, its columns. kCubicSpline holds three values per key in glTF order: in-tangent,
+  // value, out-tangent.
   std::vector<glm::vec4> values;
+  Extrapolation before = Extrapolation::kHold;  // for t < times.front()
+  Extrapolation after = Extrapolation::kHold;   // for t > times.back()
 };
 
 struct Clip {
@@ -109,6 +117,11 @@ struct ImportReport {
   int vertices_over_limit = 0;      // vertices that had more than kMaxInfluences influences
   int max_influences_in_file = 0;   // largest number of non-zero influences seen on a vertex
   std::vector<std::string> errors;  // problems that make the asset unusable for skinning
+  // COLLADA matrix channels read from the file in place of Assimp's decomposed keys; how many of
+  // those Assimp had wrong (beyond 1e-4 relative), and by how much at most.
+  int matrix_tracks = 0;
+  int matrix_tracks_assimp_wrong = 0;
+  double matrix_tracks_assimp_error = 0.0;
 };
 
 struct Scene {

@@ -4,10 +4,13 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
 #include "gltf_builder.h"
+#include "support/temp_dir.h"
+#include "support/test_paths.h"
 
 namespace skinbake::test {
 namespace {
@@ -84,7 +87,20 @@ void poke_float(GltfBuilder& b, int accessor, size_t element, float value) {
               &value, sizeof(float));
 }
 
+// Writes tests/data/three_joint_rig.dae with one exact piece of text replaced.
+void write_collada_edit(const std::filesystem::path& path, const std::string& from,
+                        const std::string& to) {
+  std::string text = read_file(collada_rig());
+  const size_t at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("test edit not found: " + from);
+  write_text(path, text.replace(at, from.size(), to));
+}
+
 }  // namespace
+
+std::filesystem::path collada_rig() {
+  return source_dir() / "tests/data/three_joint_rig.dae";
+}
 
 void write_valid_rig(const std::filesystem::path& path, bool binary) {
   valid_rig().write(path.string(), binary);
@@ -175,8 +191,47 @@ std::vector<BrokenAsset> broken_assets() {
          write_edited(p, [](nlohmann::json& j) { j["nodes"][2]["skin"] = 5; });
        },
        "skin"},
-      {"UnsupportedExtension", "rig.blend",
-       [](const std::filesystem::path& p) { write_text(p, "BLENDER"); }, "unsupported asset type"},
+      {"UnsupportedExtension", "rig.txt",
+       [](const std::filesystem::path& p) { write_text(p, "a rig, described in words"); },
+       "unsupported asset type"},
+      // COLLADA, each a small edit of tests/data/three_joint_rig.dae.
+      {"ColladaMalformedXml", "malformed.dae",
+       [](const std::filesystem::path& p) {
+         write_text(p, read_file(collada_rig()).substr(0, 3000));
+       },
+       "malformed XML"},
+      {"ColladaSkinOfMissingGeometry", "geometry.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "<skin source=\"#strip-mesh\">", "<skin source=\"#nope-mesh\">");
+       },
+       "skin controller 'strip-skin' refers to a missing geometry 'nope-mesh'"},
+      {"ColladaJointNotInScene", "joint.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "root upper lower<", "root upper elbow<");
+       },
+       "skinned to joint 'elbow', which is not a node of the scene"},
+      {"ColladaArrayCountDisagrees", "count.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "bind_poses-array\" count=\"48\"",
+                            "bind_poses-array\" count=\"32\"");
+       },
+       "float_array 'strip-skin-bind_poses-array' says count=\"32\" but holds 48 values"},
+      {"ColladaAccessorPastItsArray", "accessor.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "<accessor source=\"#strip-skin-bind_poses-array\" count=\"3\"",
+                            "<accessor source=\"#strip-skin-bind_poses-array\" count=\"4\"");
+       },
+       "reads 4 elements of stride 16 but the array holds 48 values"},
+      {"ColladaWeightsShorterThanVcount", "weights.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "<v>1 0  2 0  1 1 2 1  1 0</v>", "<v>1 0  2 0  1 1 2 1</v>");
+       },
+       "Out of data while reading <vertex_weights>"},
+      {"ColladaIndexPastTheVertices", "index.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "<p>0 1 2 0 2 3</p>", "<p>0 1 2 0 2 7</p>");
+       },
+       "Invalid data index (7/4)"},
   };
 }
 

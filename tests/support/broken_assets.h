@@ -1,6 +1,6 @@
-// Deliberately broken glTF files, one per kind of bad input, shared by the importer's unit tests
-// and the end-to-end exit-code tests. Each case writes its file into a folder and says what the
-// error message must mention.
+// Deliberately broken glTF and COLLADA files, one per kind of bad input, shared by the importer's
+// unit tests and the end-to-end exit-code tests. Each case writes its file into a folder and says
+// what the error message must mention.
 #pragma once
 
 #include <filesystem>
@@ -25,6 +25,9 @@ std::vector<BrokenAsset> broken_assets();
 inline void PrintTo(const BrokenAsset& asset, std::ostream* os) {
   *os << asset.name;
 }
+
+// The hand-written COLLADA rig in tests/data.
+std::filesystem::path collada_rig();
 
 // A small valid skinned, animated rig (two joints, three vertices) as .gltf or .glb.
 void write_valid_rig(const std::filesystem::path& path, bool binary = false);
