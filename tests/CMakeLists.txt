@@ -15,10 +15,13 @@ target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authori
 
 set(UNIT_TESTS
   unit/scene_test.cpp
+  unit/import_assimp_import_test.cpp
+  unit/import_collada_file_test.cpp
   unit/import_gltf_accessor_test.cpp
   unit/import_gltf_import_test.cpp
   unit/import_gltf_bad_input_test.cpp
   unit/import_influence_packing_test.cpp
+  unit/import_shared_collada_assets_test.cpp
   unit/import_shared_gltf_assets_test.cpp
   unit/anim_sampler_test.cpp
   unit/anim_pose_test.cpp

@@ -437,12 +437,12 @@ void Importer::use_file_matrices(const std::vector<MatrixTrack>& tracks) {
         const glm::dmat4 theirs =
             local_matrix(sample_clip(scene, assimp_keys, matrix.times[k])[node->second]);
         const glm::dmat4 file = sample_matrix_channel(matrix, matrix.times[k]);
-        double scale = 1.0, diff = 0.0;
+        // Per element, relative to the element (absolute below 1): rotation/scale entries and
+        // large translations are judged on their own scale.
         for (int c = 0; c < 4; ++c)
           for (int r = 0; r < 4; ++r)
-            scale = std::max(scale, std::abs(file[c][r])),
-            diff = std::max(diff, std::abs(file[c][r] - theirs[c][r]));
-        worst = std::max(worst, diff / scale);
+            worst = std::max(
+                worst, std::abs(file[c][r] - theirs[c][r]) / std::max(1.0, std::abs(file[c][r])));
       }
       ++scene.report.matrix_tracks;
       if (worst > 1e-4) ++scene.report.matrix_tracks_assimp_wrong;

@@ -30,6 +30,9 @@ std::string format_name(const std::string& path) {
                  [](unsigned char c) { return std::tolower(c); });
   if (ext == ".glb") return "glTF binary";
   if (ext == ".gltf") return "glTF";
+  if (ext == ".dae") return "COLLADA";
+  if (ext == ".zae") return "COLLADA (zipped)";
+  if (ext == ".fbx") return "FBX";
   return ext.empty() ? "unknown" : ext.substr(1);
 }
 

@@ -29,6 +29,21 @@ TEST(CliInfo, DescribesTheExample) {
   EXPECT_NE(r.out.find("'wave': 2 s"), std::string::npos) << r.out;
 }
 
+TEST(CliInfo, DescribesTheHandWrittenColladaRig) {
+  const auto r = run_skinbake({"info", "--json", test::collada_rig().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json info = nlohmann::json::parse(r.out);
+  EXPECT_EQ(info["format"], "COLLADA");
+  ASSERT_EQ(info["skins"].size(), 1u);
+  const auto& joints = info["skins"][0]["joints"];
+  ASSERT_EQ(joints.size(), 3u);
+  EXPECT_EQ(joints[0]["name"], "root");
+  EXPECT_EQ(joints[0]["used"], false);  // skins nothing, parents the others
+  EXPECT_EQ(joints[2]["parent"], 1);
+  EXPECT_EQ(info["clips"].size(), 1u);
+  EXPECT_EQ(info["matrix_tracks"]["count"], 2);
+}
+
 TEST(CliInfo, JsonMatchesCountsReadFromEverySharedAsset) {
   SKIP_WITHOUT_SHARED_ASSETS();
   for (const auto& file : test::gltf_files_under(test::shared_assets() / "gltf")) {

@@ -158,6 +158,50 @@ TEST(AnimSampler, CubicSplineRotationIsNormalized) {
   expect_vec(v, {0, std::sin(0.375), 0, std::cos(0.375)}, 1e-6);
 }
 
+TEST(AnimSampler, AssimpExtrapolationModes) {
+  Channel c = make_channel(ChannelPath::kTranslation, Interpolation::kLinear, {1.0f, 2.0f},
+                           {{0, 0, 0, 0}, {10, 0, 0, 0}});
+  c.before = Extrapolation::kLinear;
+  c.after = Extrapolation::kRepeat;
+  expect_vec(sample_channel(c, 0.5), {-5, 0, 0, 0});    // extrapolated back along the first segment
+  expect_vec(sample_channel(c, 2.25), {2.5, 0, 0, 0});  // wraps: 2.25 -> 1.25
+  expect_vec(sample_channel(c, 3.5), {5, 0, 0, 0});
+  c.after = Extrapolation::kLinear;
+  expect_vec(sample_channel(c, 3.0), {20, 0, 0, 0});
+}
+
+TEST(AnimSampler, MatrixChannelsInterpolateElementWise) {
+  Channel c;
+  c.node = 0;
+  c.path = ChannelPath::kMatrix;
+  c.interpolation = Interpolation::kLinear;
+  c.times = {0.0f, 2.0f};
+  const glm::mat4 a(1.0f);
+  glm::mat4 b(0.0f);
+  b[0] = {0, 1, 0, 0};  // x -> y
+  b[1] = {-1, 0, 0, 0};
+  b[2] = {0, 0, 3, 0};
+  b[3] = {4, 0, 0, 1};
+  for (int k = 0; k < 4; ++k) c.values.push_back(a[k]);
+  for (int k = 0; k < 4; ++k) c.values.push_back(b[k]);
+  const glm::dmat4 mid = sample_matrix_channel(c, 1.0);
+  EXPECT_DOUBLE_EQ(mid[0][0], 0.5);
+  EXPECT_DOUBLE_EQ(mid[0][1], 0.5);
+  EXPECT_DOUBLE_EQ(mid[2][2], 2.0);
+  EXPECT_DOUBLE_EQ(mid[3][0], 2.0);
+  EXPECT_EQ(sample_matrix_channel(c, 5.0), glm::dmat4(b));  // held after the last key
+  c.interpolation = Interpolation::kStep;
+  EXPECT_EQ(sample_matrix_channel(c, 1.9), glm::dmat4(a));
+  // In a clip, a matrix channel replaces the node's whole transform.
+  Scene scene;
+  scene.nodes.resize(1);
+  Clip clip;
+  clip.channels.push_back(c);
+  const Pose pose = sample_clip(scene, clip, 2.0);
+  EXPECT_TRUE(pose[0].use_matrix);
+  EXPECT_EQ(pose[0].matrix, glm::dmat4(b));
+}
+
 Scene two_node_scene() {
   Scene scene;
   scene.source = "test";
