@@ -1,0 +1,44 @@
+// A dlopen()ed shared library, closed when destroyed (RTLD_LOCAL: its symbols stay out of the
+// global namespace, so two GL implementations never mix).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <dlfcn.h>
+
+namespace skinbake {
+
+class DynamicLibrary {
+ public:
+  // Opens `name`, or the path in environment variable `override_env` when it is set.
+  DynamicLibrary(const std::string& name, const char* override_env) {
+    const char* env = override_env ? std::getenv(override_env) : nullptr;
+    path_ = env && *env ? env : name;
+    handle_ = dlopen(path_.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!handle_) {
+      const char* why = dlerror();
+      throw std::runtime_error("cannot load " + path_ +
+                               (why ? std::string(": ") + why : std::string()));
+    }
+  }
+  ~DynamicLibrary() {
+    if (handle_) dlclose(handle_);
+  }
+  DynamicLibrary(const DynamicLibrary&) = delete;
+  DynamicLibrary& operator=(const DynamicLibrary&) = delete;
+
+  // The symbol `name` cast to function type F; throws when it is missing.
+  template <typename F>
+  F symbol(const char* name) const {
+    void* p = dlsym(handle_, name);
+    if (!p) throw std::runtime_error(path_ + " has no " + name);
+    return reinterpret_cast<F>(p);
+  }
+
+ private:
+  std::string path_;
+  void* handle_ = nullptr;
+};
+
+}  // namespace skinbake
