@@ -10,6 +10,18 @@ target_include_directories(skinbake_glad SYSTEM PUBLIC gl/glad/include)
 target_compile_options(skinbake_glad PRIVATE -w)
 set_target_properties(skinbake_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# shaders/ embedded as string literals; regenerated when a shader changes.
+file(GLOB SKINBAKE_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.vert
+     ${PROJECT_SOURCE_DIR}/shaders/*.frag)
+string(REPLACE ";" "," SKINBAKE_SHADER_LIST "${SKINBAKE_SHADERS}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
+  COMMAND ${CMAKE_COMMAND} "-DSHADERS=${SKINBAKE_SHADER_LIST}" -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${SKINBAKE_SHADERS} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders"
+  VERBATIM)
+
 # libskinbake: scene model, importers, animation sampling, skinning, reports.
 add_library(skinbake_lib STATIC
   scene/scene.cpp
@@ -21,12 +33,16 @@ add_library(skinbake_lib STATIC
   import/load_scene.cpp
   anim/sampler.cpp
   gl/gl_context.cpp
+  gl/gl_objects.cpp
+  gl/shader_source.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp
   gl/egl_context.cpp
   gl/osmesa_context.cpp
   anim/pose.cpp
   anim/frame_range.cpp
   skin/skin_weights.cpp
   skin/cpu_skinner.cpp
+  skin/gpu_skinner.cpp
   report/scene_info.cpp
 )
 set_target_properties(skinbake_lib PROPERTIES OUTPUT_NAME skinbake)

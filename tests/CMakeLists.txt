@@ -28,6 +28,7 @@ set(UNIT_TESTS
   unit/anim_frame_range_test.cpp
   unit/skin_skin_weights_test.cpp
   unit/skin_cpu_skinner_test.cpp
+  unit/skin_gpu_skinner_test.cpp
   unit/report_scene_info_test.cpp
 )
 add_executable(unit_tests ${UNIT_TESTS})

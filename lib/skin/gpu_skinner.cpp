@@ -1,0 +1,221 @@
+#include "skin/gpu_skinner.h"
+
+#include <stdexcept>
+
+#include "anim/pose.h"
+#include "gl/gl_context.h"
+#include "gl/shader_source.h"
+#include "skin/skin_weights.h"
+
+namespace skinbake {
+namespace {
+
+enum Attribute : GLuint { kPosition = 0, kNormal, kJoints0, kJoints1, kWeights0, kWeights1 };
+
+template <typename T>
+gl::Buffer upload(const std::vector<T>& data) {
+  gl::Buffer buffer = gl::make_buffer();
+  glBindBuffer(GL_ARRAY_BUFFER, buffer.id());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(T)), data.data(),
+               GL_STATIC_DRAW);
+  return buffer;
+}
+
+gl::Program link_bake_program() {
+  gl::Shader vertex =
+      gl::compile_shader(GL_VERTEX_SHADER, shader_source("bake_skin.vert"), "bake_skin.vert");
+  gl::Program program(glCreateProgram());
+  glAttachShader(program.id(), vertex.id());
+  const std::pair<GLuint, const char*> attributes[] = {
+      {kPosition, "a_position"}, {kNormal, "a_normal"},     {kJoints0, "a_joints0"},
+      {kJoints1, "a_joints1"},   {kWeights0, "a_weights0"}, {kWeights1, "a_weights1"}};
+  for (const auto& [location, name] : attributes)
+    glBindAttribLocation(program.id(), location, name);
+  const char* varyings[] = {"v_position", "v_normal"};
+  glTransformFeedbackVaryings(program.id(), 2, varyings, GL_SEPARATE_ATTRIBS);
+  glLinkProgram(program.id());
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetProgramInfoLog(program.id(), sizeof(log), nullptr, log);
+    throw GlContextError(std::string("the skinning program does not link on this GL: ") + log);
+  }
+  return program;
+}
+
+// Appends one joint's 7 texels: the skin matrix's columns, then its normal matrix's columns.
+void append_joint(std::vector<float>& texels, const glm::dmat4& skin) {
+  const glm::dmat3 normal = glm::transpose(glm::inverse(glm::dmat3(skin)));
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) texels.push_back(static_cast<float>(skin[c][r]));
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) texels.push_back(static_cast<float>(normal[c][r]));
+    texels.push_back(0.0f);
+  }
+}
+
+}  // namespace
+
+GpuSkinner::GpuSkinner(const Scene& scene, std::vector<int> meshes) : scene_(scene) {
+  program_ = link_bake_program();
+  joint_base_uniform_ = glGetUniformLocation(program_.id(), "u_joint_base");
+  glUseProgram(program_.id());
+  glUniform1i(glGetUniformLocation(program_.id(), "u_joints"), 0);
+
+  // Palette layout: every skin a selected mesh uses, then one entry per rigid mesh.
+  skin_base_.assign(scene.skins.size(), -1);
+  for (int m : meshes) {
+    const Mesh& mesh = scene.meshes.at(m);
+    if (mesh.skinned() && skin_base_[mesh.skin] < 0) {
+      skin_base_[mesh.skin] = palette_size_;
+      palette_size_ += static_cast<int>(scene.skins[mesh.skin].joints.size());
+    }
+  }
+  for (int m : meshes) {
+    const Mesh& mesh = scene.meshes[m];
+    MeshBuffers b;
+    b.mesh = m;
+    b.first_vertex = total_vertices_;
+    b.vertices = mesh.positions.size();
+    b.has_normals = !mesh.normals.empty();
+    total_vertices_ += b.vertices;
+    std::vector<glm::u16vec4> j0(b.vertices, glm::u16vec4(0)), j1(b.vertices, glm::u16vec4(0));
+    std::vector<glm::vec4> w0(b.vertices, glm::vec4(1, 0, 0, 0)), w1(b.vertices, glm::vec4(0));
+    if (mesh.skinned()) {
+      b.joint_base = skin_base_[mesh.skin];
+      const NormalizedWeights weights =
+          normalize_weights(mesh);  // the same normalization as the CPU
+      for (size_t v = 0; v < b.vertices; ++v) {
+        const auto& j = mesh.joints[v];
+        const auto& w = weights.weights[v];
+        j0[v] = {j[0], j[1], j[2], j[3]};
+        j1[v] = {j[4], j[5], j[6], j[7]};
+        w0[v] = {w[0], w[1], w[2], w[3]};
+        w1[v] = {w[4], w[5], w[6], w[7]};
+      }
+    } else {
+      b.joint_base = palette_size_++;  // its node's world matrix, weight 1
+    }
+    b.vao = gl::make_vertex_array();
+    glBindVertexArray(b.vao.id());
+    b.positions = upload(mesh.positions);
+    glVertexAttribPointer(kPosition, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glEnableVertexAttribArray(kPosition);
+    if (b.has_normals) {
+      b.normals = upload(mesh.normals);
+      glVertexAttribPointer(kNormal, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+      glEnableVertexAttribArray(kNormal);
+    }
+    std::vector<glm::u16vec4> joints(2 * b.vertices);
+    std::vector<glm::vec4> weights(2 * b.vertices);
+    for (size_t v = 0; v < b.vertices; ++v) joints[2 * v] = j0[v], joints[2 * v + 1] = j1[v];
+    for (size_t v = 0; v < b.vertices; ++v) weights[2 * v] = w0[v], weights[2 * v + 1] = w1[v];
+    b.joints = upload(joints);
+    glVertexAttribIPointer(kJoints0, 4, GL_UNSIGNED_SHORT, 16, nullptr);
+    glVertexAttribIPointer(kJoints1, 4, GL_UNSIGNED_SHORT, 16, reinterpret_cast<const void*>(8));
+    glEnableVertexAttribArray(kJoints0);
+    glEnableVertexAttribArray(kJoints1);
+    b.weights = upload(weights);
+    glVertexAttribPointer(kWeights0, 4, GL_FLOAT, GL_FALSE, 32, nullptr);
+    glVertexAttribPointer(kWeights1, 4, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<const void*>(16));
+    glEnableVertexAttribArray(kWeights0);
+    glEnableVertexAttribArray(kWeights1);
+    meshes_.push_back(std::move(b));
+  }
+  glBindVertexArray(0);
+
+  for (Slot& slot : slots_) {
+    slot.joint_data = gl::make_buffer();
+    glBindBuffer(GL_TEXTURE_BUFFER, slot.joint_data.id());
+    glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(std::max(palette_size_, 1)) * 7 * 16,
+                 nullptr, GL_STREAM_DRAW);
+    slot.joint_texture = gl::make_texture();
+    glBindTexture(GL_TEXTURE_BUFFER, slot.joint_texture.id());
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, slot.joint_data.id());
+    for (gl::Buffer* out : {&slot.out_positions, &slot.out_normals}) {
+      *out = gl::make_buffer();
+      glBindBuffer(GL_TRANSFORM_FEEDBACK_BUFFER, out->id());
+      glBufferData(GL_TRANSFORM_FEEDBACK_BUFFER,
+                   static_cast<GLsizeiptr>(std::max<size_t>(total_vertices_, 1) * 12), nullptr,
+                   GL_STREAM_READ);
+    }
+  }
+  GLuint id = 0;
+  glGenRenderbuffers(1, &id);
+  colour_ = gl::Renderbuffer(id);
+  glBindRenderbuffer(GL_RENDERBUFFER, id);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, 1, 1);
+  glGenFramebuffers(1, &id);
+  framebuffer_ = gl::Framebuffer(id);
+  glBindFramebuffer(GL_FRAMEBUFFER, id);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour_.id());
+  SKINBAKE_GL_CHECK("setting up GPU skinning");
+}
+
+void GpuSkinner::submit(const Pose& pose) {
+  if (in_flight_ == kFramesInFlight)
+    throw std::logic_error("GpuSkinner::submit with every slot in flight");
+  Slot& slot = slots_[next_slot_];
+
+  // The palette, in double on the CPU (the same matrices the CPU reference uses).
+  const std::vector<glm::dmat4> globals = global_matrices(scene_, pose);
+  texels_.clear();
+  for (size_t s = 0; s < scene_.skins.size(); ++s) {
+    if (skin_base_[s] < 0) continue;
+    for (const glm::dmat4& m : skin_matrices(scene_.skins[s], globals)) append_joint(texels_, m);
+  }
+  for (const MeshBuffers& b : meshes_) {
+    const Mesh& mesh = scene_.meshes[b.mesh];
+    if (!mesh.skinned())
+      append_joint(texels_, mesh.node >= 0 ? globals[mesh.node] : glm::dmat4(1.0));
+  }
+  glBindBuffer(GL_TEXTURE_BUFFER, slot.joint_data.id());
+  glBufferSubData(GL_TEXTURE_BUFFER, 0, static_cast<GLsizeiptr>(texels_.size() * sizeof(float)),
+                  texels_.data());
+
+  glUseProgram(program_.id());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_BUFFER, slot.joint_texture.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
+  glEnable(GL_RASTERIZER_DISCARD);
+  for (const MeshBuffers& b : meshes_) {
+    if (b.vertices == 0) continue;
+    glUniform1i(joint_base_uniform_, b.joint_base);
+    glBindVertexArray(b.vao.id());
+    if (!b.has_normals) glVertexAttrib3f(kNormal, 0.0f, 0.0f, 0.0f);
+    const auto offset = static_cast<GLintptr>(b.first_vertex * 12),
+               size = static_cast<GLsizeiptr>(b.vertices * 12);
+    glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, slot.out_positions.id(), offset, size);
+    glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 1, slot.out_normals.id(), offset, size);
+    glBeginTransformFeedback(GL_POINTS);
+    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(b.vertices));
+    glEndTransformFeedback();
+  }
+  glDisable(GL_RASTERIZER_DISCARD);
+  glBindVertexArray(0);
+  slot.done.insert();
+  glFlush();  // start the GPU now; retrieve() waits on the fence
+  SKINBAKE_GL_CHECK("GPU skinning");
+  next_slot_ = (next_slot_ + 1) % kFramesInFlight;
+  ++in_flight_;
+}
+
+void GpuSkinner::retrieve(std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
+  if (in_flight_ == 0) throw std::logic_error("GpuSkinner::retrieve with nothing in flight");
+  Slot& slot = slots_[(next_slot_ + kFramesInFlight - in_flight_) % kFramesInFlight];
+  slot.done.wait();
+  positions.resize(total_vertices_);
+  normals.resize(total_vertices_);
+  const auto bytes = static_cast<GLsizeiptr>(total_vertices_ * 12);
+  if (bytes > 0) {
+    glBindBuffer(GL_COPY_READ_BUFFER, slot.out_positions.id());
+    glGetBufferSubData(GL_COPY_READ_BUFFER, 0, bytes, positions.data());
+    glBindBuffer(GL_COPY_READ_BUFFER, slot.out_normals.id());
+    glGetBufferSubData(GL_COPY_READ_BUFFER, 0, bytes, normals.data());
+  }
+  SKINBAKE_GL_CHECK("reading skinned vertices back");
+  --in_flight_;
+}
+
+}  // namespace skinbake

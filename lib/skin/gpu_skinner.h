@@ -1,0 +1,69 @@
+// GPU linear blend skinning through transform feedback: the same math as the CPU reference
+// (shaders/skinning.glsl), for a set of meshes, with two frames in flight so that reading frame
+// k back overlaps skinning frame k + 1. Static vertex data are uploaded once; per frame only the
+// joint matrices (7 RGBA32F texels per joint, in a buffer texture: no fixed joint limit) move.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "anim/sampler.h"
+#include "gl/gl_objects.h"
+#include "scene/scene.h"
+
+namespace skinbake {
+
+class GpuSkinner {
+ public:
+  static constexpr int kFramesInFlight = 2;
+
+  // Uploads `meshes` (indices into scene.meshes, in output order); rigid meshes are moved by
+  // their node's world matrix. A GL context must be current and outlive the skinner; `scene`
+  // must outlive it too.
+  GpuSkinner(const Scene& scene, std::vector<int> meshes);
+
+  size_t vertex_count() const { return total_vertices_; }
+  int in_flight() const { return in_flight_; }
+
+  // Queues skinning at `pose`; at most kFramesInFlight frames may be queued before retrieve().
+  void submit(const Pose& pose);
+
+  // Waits for the oldest queued frame and copies its world-space positions and unit normals
+  // (zero where a mesh has none) out, vertices of the meshes in order.
+  void retrieve(std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals);
+
+ private:
+  struct MeshBuffers {
+    int mesh = -1;
+    size_t first_vertex = 0, vertices = 0;
+    int joint_base = 0;  // first palette entry of its skin (or of its rigid node)
+    bool has_normals = false;
+    gl::VertexArray vao;
+    gl::Buffer positions, normals, joints, weights;
+  };
+  struct Slot {
+    gl::Buffer joint_data;
+    gl::Texture joint_texture;
+    gl::Buffer out_positions, out_normals;
+    gl::Fence done;
+  };
+
+  const Scene& scene_;
+  std::vector<MeshBuffers> meshes_;
+  std::vector<int> skin_base_;  // palette base per skin, -1 when no selected mesh uses it
+  int palette_size_ = 0;        // joints in the per-frame palette
+  size_t total_vertices_ = 0;
+  gl::Program program_;
+  // Surfaceless contexts have no default framebuffer, and drawing without a complete one is an
+  // error even with rasterization discarded: a 1x1 target stands in.
+  gl::Framebuffer framebuffer_;
+  gl::Renderbuffer colour_;
+  GLint joint_base_uniform_ = -1;
+  std::array<Slot, kFramesInFlight> slots_;
+  int next_slot_ = 0, in_flight_ = 0;
+  std::vector<float> texels_;  // staging for the per-frame palette
+};
+
+}  // namespace skinbake

@@ -1,0 +1,95 @@
+// GPU skinning against the CPU reference, on both offscreen backends (EGL surfaceless and
+// OSMesa; CI has both through Mesa llvmpipe): every frame of every clip of every shared asset,
+// the example and the hand-written rigs. Positions must agree within 1e-5 of the frame's
+// bounding-box diagonal; unit normals within 1e-5.
+#include "skin/gpu_skinner.h"
+
+#include <gtest/gtest.h>
+
+#include "anim/frame_range.h"
+#include "gl/gl_context.h"
+#include "import/load_scene.h"
+#include "skin/cpu_skinner.h"
+#include "support/broken_assets.h"
+#include "support/gltf_json.h"
+#include "support/test_paths.h"
+
+namespace skinbake {
+namespace {
+
+std::vector<std::string> assets() {
+  std::vector<std::string> files = {(test::source_dir() / "examples/tube/tube.gltf").string(),
+                                    test::collada_rig().string()};
+  if (test::have_shared_assets()) {
+    for (const auto& f : test::gltf_files_under(test::shared_assets() / "gltf"))
+      files.push_back(f.string());
+    for (const auto& e :
+         std::filesystem::recursive_directory_iterator(test::shared_assets() / "collada"))
+      if (e.path().extension() == ".dae" && e.path().filename() != "library_animation_clips.dae" &&
+          e.path().filename() != "skin_and_morph.dae")
+        files.push_back(e.path().string());
+  }
+  return files;
+}
+
+struct Worst {
+  double position = 0.0, normal = 0.0;
+};
+
+// Compares every frame of every clip (or the rest pose) of `scene`, all meshes.
+Worst compare(const Scene& scene) {
+  std::vector<int> meshes;
+  for (size_t m = 0; m < scene.meshes.size(); ++m) meshes.push_back(static_cast<int>(m));
+  GpuSkinner gpu(scene, meshes);
+  Worst worst;
+  std::vector<glm::vec3> positions, normals;
+  auto check = [&](const Pose& pose) {
+    gpu.submit(pose);
+    gpu.retrieve(positions, normals);
+    const auto cpu = cpu_pose_meshes(scene, pose);
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const auto& mesh : cpu)
+      for (const auto& p : mesh.positions)
+        lo = glm::min(lo, glm::dvec3(p)), hi = glm::max(hi, glm::dvec3(p));
+    const double diagonal = std::max(glm::length(hi - lo), 1e-9);
+    size_t v = 0;
+    for (const auto& mesh : cpu) {
+      for (size_t i = 0; i < mesh.positions.size(); ++i, ++v) {
+        worst.position = std::max(
+            worst.position,
+            glm::length(glm::dvec3(positions[v]) - glm::dvec3(mesh.positions[i])) / diagonal);
+        if (!mesh.normals.empty())
+          worst.normal = std::max(worst.normal, double(glm::length(normals[v] - mesh.normals[i])));
+      }
+    }
+  };
+  if (scene.clips.empty()) check(rest_pose(scene));
+  for (const Clip& clip : scene.clips) {
+    const FrameRange range = frame_range(clip.duration, 30.0, "");
+    for (int f = range.first; f <= range.last; ++f) check(sample_clip(scene, clip, range.time(f)));
+  }
+  return worst;
+}
+
+class GpuSkinnerTest : public testing::TestWithParam<GlBackend> {};
+
+TEST_P(GpuSkinnerTest, MatchesTheCpuReferenceOnEveryAssetAndFrame) {
+  const auto context = create_gl_context(GlOptions{GetParam(), -1});
+  for (const std::string& file : assets()) {
+    SCOPED_TRACE(file);
+    Diagnostics diagnostics;
+    const Scene scene = load_scene(file, diagnostics);
+    const Worst worst = compare(scene);
+    EXPECT_LE(worst.position, 1e-5);
+    EXPECT_LE(worst.normal, 1e-5);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, GpuSkinnerTest,
+                         testing::Values(GlBackend::kEgl, GlBackend::kOsmesa),
+                         [](const auto& info) {
+                           return info.param == GlBackend::kEgl ? "Egl" : "Osmesa";
+                         });
+
+}  // namespace
+}  // namespace skinbake
