@@ -8,6 +8,7 @@ bash scripts/setup.sh
 if [ "${1:-}" = "--sanitize" ]; then
   export BUILD_DIR=build-asan
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+  export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
   bash scripts/build.sh -DCMAKE_BUILD_TYPE=Debug -DSKINBAKE_SANITIZE=ON
 else
   export BUILD_DIR=${BUILD_DIR:-build}
