@@ -14,4 +14,8 @@ using RunFunction = std::function<int()>;
 // `skinbake info ASSET [--json] [--clip C] [--fps F] [--frames A-B]`
 RunFunction add_info_command(CLI::App& app);
 
+// `skinbake bake ASSET OUT [--format] [frame options] [--space] [--normals] [--include-rigid]
+//  [--skinner gpu|cpu] [--gl auto|egl|osmesa] [--device N] [--verbose] [--quiet]`
+RunFunction add_bake_command(CLI::App& app);
+
 }  // namespace skinbake::cli

@@ -11,10 +11,11 @@
 
 int main(int argc, char** argv) {
   using skinbake::ExitCode;
-  CLI::App app{"skinbake: headless batch baker for skinned, animated assets (glTF 2.0)"};
+  CLI::App app{"skinbake: headless batch baker for skinned, animated assets (glTF, COLLADA, FBX)"};
   app.set_version_flag("--version", skinbake::kVersion);
   app.require_subcommand(1);
-  std::vector<skinbake::cli::RunFunction> commands = {skinbake::cli::add_info_command(app)};
+  std::vector<skinbake::cli::RunFunction> commands = {skinbake::cli::add_info_command(app),
+                                                      skinbake::cli::add_bake_command(app)};
 
   try {
     app.parse(argc, argv);

@@ -44,6 +44,13 @@ add_library(skinbake_lib STATIC
   skin/cpu_skinner.cpp
   skin/gpu_skinner.cpp
   report/scene_info.cpp
+  bake/bake.cpp
+  cache/atomic_file.cpp
+  cache/cache_writer.cpp
+  cache/pc2_writer.cpp
+  cache/mdd_writer.cpp
+  cache/npy_writer.cpp
+  cache/obj_writer.cpp
 )
 set_target_properties(skinbake_lib PROPERTIES OUTPUT_NAME skinbake)
 target_include_directories(skinbake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,83 @@
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "bake/bake.h"
+#include "commands.h"
+#include "frame_options.h"
+#include "import/load_scene.h"
+
+namespace skinbake::cli {
+
+RunFunction add_bake_command(CLI::App& app) {
+  struct Options {
+    std::string asset, output, format, space = "world", skinner = "gpu", gl = "auto";
+    FrameOptions frames;
+    int device = -1;
+    bool normals = false, include_rigid = false, verbose = false, quiet = false;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* cmd =
+      app.add_subcommand("bake", "Write the skinned vertices of every frame as a vertex cache");
+  cmd->add_option("asset", options->asset, "Asset to bake (.gltf, .glb, .dae, .fbx, ...)")
+      ->required();
+  cmd->add_option("output", options->output,
+                  "Cache file (.pc2, .mdd, .npy, or .obj for an OBJ sequence)")
+      ->required();
+  cmd->add_option("--format", options->format,
+                  "pc2, mdd, npy or obj (default: from the output's extension)");
+  add_frame_options(*cmd, options->frames);
+  cmd->add_option("--space", options->space,
+                  "world (Y up, metres) or rest (each mesh's object space)")
+      ->capture_default_str();
+  cmd->add_flag("--normals", options->normals,
+                "Also write skinned normals (NPY: a second array; OBJ: vn)");
+  cmd->add_flag("--include-rigid", options->include_rigid,
+                "Append rigid (unskinned) meshes after the skinned ones");
+  cmd->add_option("--skinner", options->skinner, "gpu (offscreen GL) or cpu (the reference)")
+      ->capture_default_str();
+  cmd->add_option("--gl", options->gl, "GL backend: auto, egl or osmesa")->capture_default_str();
+  cmd->add_option("--device", options->device, "EGL device index (default: the first GPU)");
+  cmd->add_flag("--verbose", options->verbose, "Print the GL context and timings on stderr");
+  cmd->add_flag("--quiet", options->quiet, "Print nothing but errors");
+
+  return [cmd, options]() -> int {
+    if (!cmd->parsed()) return -1;
+    BakeOptions bake_options;
+    bake_options.output = options->output;
+    bake_options.format = options->format.empty() ? cache_format_of(options->output)
+                                                  : parse_cache_format(options->format);
+    bake_options.clip = options->frames.clip;
+    bake_options.frames = options->frames.frames;
+    bake_options.fps = options->frames.fps;
+    bake_options.space = parse_space(options->space);
+    bake_options.normals = options->normals;
+    bake_options.include_rigid = options->include_rigid;
+    bake_options.skinner = parse_skinner(options->skinner);
+    bake_options.gl = GlOptions{parse_gl_backend(options->gl), options->device};
+
+    Diagnostics diagnostics;
+    const Scene scene = load_scene(options->asset, diagnostics);
+    if (!options->quiet)
+      for (const std::string& w : diagnostics.warnings)
+        std::cerr << "skinbake: warning: " << w << "\n";
+    const BakeReport report = bake(scene, bake_options);
+    if (options->verbose) {
+      if (report.gl)
+        std::cerr << fmt::format("skinbake: GL {} (device {}): {} | {}\n", report.gl->backend,
+                                 report.gl->device, report.gl->renderer, report.gl->version);
+      std::cerr << fmt::format(
+          "skinbake: {} frames x {} vertices; skinning {:.3f} s, readback {:.3f} s, writing {:.3f} "
+          "s\n",
+          report.frames, report.vertices, report.skinning_seconds, report.readback_seconds,
+          report.writing_seconds);
+    }
+    if (!options->quiet)
+      std::cout << fmt::format("{}: {} frames x {} vertices ({})\n", options->output, report.frames,
+                               report.vertices, cache_format_name(bake_options.format));
+    return 0;
+  };
+}
+
+}  // namespace skinbake::cli

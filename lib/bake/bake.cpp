@@ -1,0 +1,192 @@
+#include "bake/bake.h"
+
+#include <chrono>
+
+#include <fmt/format.h>
+
+#include "anim/frame_range.h"
+#include "anim/pose.h"
+#include "cache/atomic_file.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "skin/cpu_skinner.h"
+#include "skin/gpu_skinner.h"
+
+namespace skinbake {
+
+SkinnerKind parse_skinner(const std::string& name) {
+  if (name == "gpu") return SkinnerKind::kGpu;
+  if (name == "cpu") return SkinnerKind::kCpu;
+  throw InputError(fmt::format("--skinner must be gpu or cpu, not '{}'", name));
+}
+
+CacheSpace parse_space(const std::string& name) {
+  if (name == "world") return CacheSpace::kWorld;
+  if (name == "rest") return CacheSpace::kRest;
+  throw InputError(fmt::format("--space must be world or rest, not '{}'", name));
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Skinned meshes in scene order, then (with include_rigid) the rigid ones.
+std::vector<int> select_meshes(const Scene& scene, bool include_rigid) {
+  std::vector<int> meshes;
+  for (size_t m = 0; m < scene.meshes.size(); ++m)
+    if (scene.meshes[m].skinned()) meshes.push_back(static_cast<int>(m));
+  if (include_rigid)
+    for (size_t m = 0; m < scene.meshes.size(); ++m)
+      if (!scene.meshes[m].skinned()) meshes.push_back(static_cast<int>(m));
+  if (meshes.empty())
+    throw InputError(fmt::format("{}: has no {}meshes to bake{}", scene.source,
+                                 include_rigid ? "" : "skinned ",
+                                 include_rigid ? "" : " (--include-rigid adds rigid ones)"));
+  return meshes;
+}
+
+// Maps world-space results into each mesh's object space (its node's rest world matrix).
+struct SpaceTransform {
+  std::vector<std::pair<size_t, size_t>> ranges;  // first vertex, count
+  std::vector<glm::dmat4> inverse;
+  std::vector<glm::dmat3> normal;
+  void apply(std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) const {
+    for (size_t m = 0; m < ranges.size(); ++m)
+      for (size_t v = ranges[m].first; v < ranges[m].first + ranges[m].second; ++v) {
+        positions[v] = glm::vec3(inverse[m] * glm::dvec4(positions[v], 1.0));
+        if (!normals.empty()) {
+          const glm::dvec3 n = normal[m] * glm::dvec3(normals[v]);
+          const double length = glm::length(n);
+          normals[v] = length > 0 ? glm::vec3(n / length) : glm::vec3(0.0f);
+        }
+      }
+  }
+};
+
+}  // namespace
+
+BakeReport bake(const Scene& scene, const BakeOptions& options,
+                const std::function<void(int, int)>& progress) {
+  const FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
+  const std::vector<int> meshes = select_meshes(scene, options.include_rigid);
+  const FrameRange& range = selection.range;
+
+  CacheLayout layout;
+  layout.first_frame = range.first;
+  layout.frame_count = range.count();
+  layout.fps = range.fps;
+  layout.normals = options.normals;
+  SpaceTransform space;
+  const std::vector<glm::dmat4> rest_globals = global_matrices(scene, rest_pose(scene));
+  for (int m : meshes) {
+    const Mesh& mesh = scene.meshes[m];
+    CacheLayout::MeshPart part{mesh.name, layout.vertices, mesh.positions.size(), mesh.indices,
+                               mesh.uv0};
+    const glm::dmat4 world = mesh.node >= 0 ? rest_globals[mesh.node] : glm::dmat4(1.0);
+    space.ranges.emplace_back(layout.vertices, mesh.positions.size());
+    space.inverse.push_back(glm::inverse(world));
+    space.normal.push_back(glm::transpose(glm::dmat3(world)));  // inverse-transpose of the inverse
+    layout.vertices += mesh.positions.size();
+    layout.meshes.push_back(std::move(part));
+  }
+
+  BakeReport report;
+  report.frames = range.count();
+  report.vertices = layout.vertices;
+  auto pose_at = [&](int frame) {
+    return selection.clip ? sample_clip(scene, scene.clips[*selection.clip], range.time(frame))
+                          : rest_pose(scene);
+  };
+
+  // The GL context comes before any output exists, so exit code 3 leaves nothing behind.
+  std::unique_ptr<GlContext> context;
+  std::unique_ptr<GpuSkinner> gpu;
+  if (options.skinner == SkinnerKind::kGpu) {
+    context = create_gl_context(options.gl);
+    report.gl = context->info();
+    gpu = std::make_unique<GpuSkinner>(scene, meshes);
+  }
+  const std::unique_ptr<CacheWriter> writer =
+      open_cache_writer(options.format, options.output, layout);
+
+  std::vector<glm::vec3> positions, normals;
+  auto write = [&](int frame) {
+    if (options.space == CacheSpace::kRest) space.apply(positions, normals);
+    const auto start = Clock::now();
+    writer->write_frame(
+        frame, range.time(frame), positions,
+        options.normals ? std::span<const glm::vec3>(normals) : std::span<const glm::vec3>());
+    report.writing_seconds += seconds_since(start);
+    if (progress) progress(frame - range.first + 1, range.count());
+  };
+
+  if (gpu) {
+    // Keep the GPU one frame ahead: frame k + 1 is skinned while frame k is read and written.
+    int submitted = range.first;
+    for (int frame = range.first; frame <= range.last; ++frame) {
+      auto start = Clock::now();
+      while (submitted <= range.last && gpu->in_flight() < GpuSkinner::kFramesInFlight)
+        gpu->submit(pose_at(submitted++));
+      report.skinning_seconds += seconds_since(start);
+      start = Clock::now();
+      gpu->retrieve(positions, normals);
+      report.readback_seconds += seconds_since(start);
+      write(frame);
+    }
+  } else {
+    for (int frame = range.first; frame <= range.last; ++frame) {
+      const auto start = Clock::now();
+      const std::vector<SkinnedVertices> posed = cpu_pose_meshes(scene, pose_at(frame));
+      positions.clear();
+      normals.clear();
+      for (int m : meshes) {
+        const SkinnedVertices& s = posed[m];
+        positions.insert(positions.end(), s.positions.begin(), s.positions.end());
+        if (s.normals.empty())
+          normals.insert(normals.end(), s.positions.size(), glm::vec3(0.0f));
+        else
+          normals.insert(normals.end(), s.normals.begin(), s.normals.end());
+      }
+      report.skinning_seconds += seconds_since(start);
+      write(frame);
+    }
+  }
+
+  // Manifest first, cache last: a cache in place always has its manifest.
+  nlohmann::json& manifest = report.manifest;
+  manifest["skinbake_version"] = kVersion;
+  manifest["asset"] = scene.source;
+  manifest["format"] = cache_format_name(options.format);
+  manifest["clip"] =
+      selection.clip ? nlohmann::json(scene.clips[*selection.clip].name) : nlohmann::json(nullptr);
+  manifest["fps"] = range.fps;
+  manifest["first_frame"] = range.first;
+  manifest["last_frame"] = range.last;
+  manifest["frames"] = range.count();
+  manifest["vertices"] = layout.vertices;
+  manifest["space"] = options.space == CacheSpace::kWorld ? "world" : "rest";
+  manifest["normals"] = options.normals;
+  manifest["skinner"] = gpu ? "gpu" : "cpu";
+  nlohmann::json parts = nlohmann::json::array();
+  for (const auto& part : layout.meshes)
+    parts.push_back(
+        {{"name", part.name}, {"first_vertex", part.first_vertex}, {"vertices", part.vertices}});
+  manifest["meshes"] = parts;
+  if (report.gl)
+    manifest["gl"] = {{"backend", report.gl->backend},
+                      {"device", report.gl->device},
+                      {"renderer", report.gl->renderer},
+                      {"version", report.gl->version}};
+  std::filesystem::path manifest_path = options.output;
+  manifest_path += ".json";
+  AtomicFile file(manifest_path);
+  file.write(manifest.dump(2) + "\n");
+  file.commit();
+  writer->finish();
+  return report;
+}
+
+}  // namespace skinbake

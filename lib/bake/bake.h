@@ -1,0 +1,50 @@
+// `skinbake bake`: step the animation, skin every frame (GPU or CPU reference), and stream the
+// vertices into a cache writer, with a JSON manifest beside the cache. Memory stays flat with the
+// frame count: one frame (two on the GPU) is held at a time.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cache/cache_writer.h"
+#include "gl/gl_context.h"
+#include "scene/scene.h"
+
+namespace skinbake {
+
+enum class SkinnerKind { kGpu, kCpu };
+enum class CacheSpace { kWorld, kRest };
+
+SkinnerKind parse_skinner(const std::string& name);  // "gpu" | "cpu"; throws InputError
+CacheSpace parse_space(const std::string& name);     // "world" | "rest"; throws InputError
+
+struct BakeOptions {
+  std::filesystem::path output;
+  CacheFormat format = CacheFormat::kPc2;
+  std::string clip, frames;  // as for --clip / --frames
+  double fps = 30.0;
+  CacheSpace space = CacheSpace::kWorld;
+  bool normals = false;
+  bool include_rigid = false;
+  SkinnerKind skinner = SkinnerKind::kGpu;
+  GlOptions gl;
+};
+
+struct BakeReport {
+  int frames = 0;
+  size_t vertices = 0;
+  std::optional<GlContextInfo> gl;  // set for the GPU skinner
+  double skinning_seconds = 0, readback_seconds = 0, writing_seconds = 0;
+  nlohmann::json manifest;  // what was written to "<output>.json"
+};
+
+// Bakes `scene` as `options` say; `progress(done, total)` is called after each frame. Throws
+// InputError (bad options for this asset), GlContextError (no GL) or OutputError.
+BakeReport bake(const Scene& scene, const BakeOptions& options,
+                const std::function<void(int, int)>& progress = {});
+
+}  // namespace skinbake
