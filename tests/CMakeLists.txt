@@ -15,6 +15,7 @@ target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authori
 
 set(UNIT_TESTS
   unit/scene_test.cpp
+  unit/cache_cache_writer_test.cpp
   unit/import_assimp_import_test.cpp
   unit/import_collada_file_test.cpp
   unit/import_gltf_accessor_test.cpp
@@ -29,13 +30,14 @@ set(UNIT_TESTS
   unit/skin_skin_weights_test.cpp
   unit/skin_cpu_skinner_test.cpp
   unit/skin_gpu_skinner_test.cpp
+  unit/gl_shader_source_test.cpp
   unit/report_scene_info_test.cpp
 )
 add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(e2e_tests e2e/cli_info_test.cpp e2e/example_test.cpp)
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/example_test.cpp)
 target_link_libraries(e2e_tests PRIVATE skinbake_test_support)
 add_dependencies(e2e_tests skinbake make_tube)
 gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)

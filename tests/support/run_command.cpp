@@ -1,6 +1,7 @@
 #include "support/run_command.h"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,7 +12,8 @@
 #include "support/test_paths.h"
 
 namespace skinbake::test {
-CommandResult run_command(const std::vector<std::string>& argv) {
+CommandResult run_command(const std::vector<std::string>& argv,
+                          const std::vector<std::string>& env) {
   // Output goes to files rather than pipes so that large outputs cannot deadlock the child.
   TempDir dir;
   const std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
@@ -27,22 +29,26 @@ CommandResult run_command(const std::vector<std::string>& argv) {
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
+    for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
     execv(args[0], args.data());
     _exit(127);
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
   CommandResult result;
+  result.max_rss_kb = usage.ru_maxrss;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = read_file(out_path);
   result.err = read_file(err_path);
   return result;
 }
 
-CommandResult run_skinbake(const std::vector<std::string>& args) {
+CommandResult run_skinbake(const std::vector<std::string>& args,
+                           const std::vector<std::string>& env) {
   std::vector<std::string> argv = {skinbake_binary()};
   argv.insert(argv.end(), args.begin(), args.end());
-  return run_command(argv);
+  return run_command(argv, env);
 }
 
 }  // namespace skinbake::test

@@ -10,11 +10,15 @@ struct CommandResult {
   int exit_code = -1;  // -1 when killed by a signal
   std::string out;
   std::string err;
+  long max_rss_kb = 0;  // the child's peak resident set size
 };
 
-CommandResult run_command(const std::vector<std::string>& argv);
+// `env` entries ("NAME=value") are added to the child's environment.
+CommandResult run_command(const std::vector<std::string>& argv,
+                          const std::vector<std::string>& env = {});
 
 // run_command({skinbake_binary(), args...})
-CommandResult run_skinbake(const std::vector<std::string>& args);
+CommandResult run_skinbake(const std::vector<std::string>& args,
+                           const std::vector<std::string>& env = {});
 
 }  // namespace skinbake::test

@@ -5,6 +5,7 @@
 #include "skin/gpu_skinner.h"
 
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/frame_range.h"
 #include "gl/gl_context.h"
@@ -83,6 +84,64 @@ TEST_P(GpuSkinnerTest, MatchesTheCpuReferenceOnEveryAssetAndFrame) {
     EXPECT_LE(worst.position, 1e-5);
     EXPECT_LE(worst.normal, 1e-5);
   }
+}
+
+TEST_P(GpuSkinnerTest, ThousandAndTwentyFourJointsAndEightInfluences) {
+  // A chain of 1,024 joints, each 1 cm above its parent and turned a little; one vertex per
+  // joint, plus vertices with 8 influences spread over the whole chain.
+  const auto context = create_gl_context(GlOptions{GetParam(), -1});
+  Scene scene;
+  scene.source = "generated";
+  constexpr int kJoints = 1024;
+  Skin skin;
+  for (int j = 0; j < kJoints; ++j) {
+    Node node;
+    node.name = "j" + std::to_string(j);
+    node.parent = j - 1;
+    node.rest.translation = glm::vec3(0, j ? 0.01f : 0.0f, 0);
+    if (j > 0) scene.nodes[j - 1].children.push_back(j);
+    scene.nodes.push_back(node);
+    skin.joints.push_back(j);
+    skin.inverse_bind.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(0, -0.01f * j, 0)));
+  }
+  scene.skins.push_back(skin);
+  Mesh mesh;
+  mesh.skin = 0;
+  for (int j = 0; j < kJoints; ++j) {
+    mesh.positions.emplace_back(0.1f, 0.01f * j, 0);
+    mesh.normals.emplace_back(1, 0, 0);
+    mesh.joints.push_back({static_cast<std::uint16_t>(j)});
+    mesh.weights.push_back({1.0f});
+  }
+  for (int v = 0; v < 16; ++v) {
+    mesh.positions.emplace_back(0.05f * v, 5.0f, 0.2f);
+    mesh.normals.emplace_back(0, 0, 1);
+    std::array<std::uint16_t, kMaxInfluences> joints{};
+    std::array<float, kMaxInfluences> weights{};
+    for (int i = 0; i < kMaxInfluences; ++i) {
+      joints[i] = static_cast<std::uint16_t>((v * 61 + i * 127) % kJoints);
+      weights[i] = 1.0f + i;  // unnormalized on purpose
+    }
+    mesh.joints.push_back(joints);
+    mesh.weights.push_back(weights);
+  }
+  scene.meshes.push_back(mesh);
+  Clip clip;
+  for (int j = 0; j < kJoints; j += 7) {
+    Channel c;
+    c.node = j;
+    c.path = ChannelPath::kRotation;
+    c.times = {0.0f, 1.0f};
+    const glm::quat q = glm::angleAxis(0.002f * (j % 13), glm::normalize(glm::vec3(1, 0.3f, 0.2f)));
+    c.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
+    clip.channels.push_back(c);
+  }
+  clip.duration = 1.0f;
+  scene.clips.push_back(clip);
+  validate_scene(scene);
+  const Worst worst = compare(scene);
+  EXPECT_LE(worst.position, 1e-5);
+  EXPECT_LE(worst.normal, 1e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, GpuSkinnerTest,
