@@ -14,6 +14,11 @@ option(SKINBAKE_WERROR "Treat compiler warnings as errors" ON)
 option(SKINBAKE_BUILD_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports -Wrestrict on std::string concatenation at -O2/-O3 where nothing overlaps
+# (GCC bug 105329, fixed in 13): a false positive, silenced for those compilers only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(SKINBAKE_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -32,6 +37,10 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(lib)
 add_subdirectory(cli)
 add_subdirectory(examples)
+option(SKINBAKE_BUILD_BENCH "Build the benchmarks in bench/" ON)
+if(SKINBAKE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 if(SKINBAKE_BUILD_TESTS)
   enable_testing()

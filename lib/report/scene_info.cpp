@@ -119,7 +119,8 @@ nlohmann::json skin_info(const Scene& scene, const Skin& skin, size_t index,
   s["joint_count"] = skin.joints.size();
   if (!unused.empty()) {
     std::string names;
-    for (size_t i = 0; i < unused.size() && i < 8; ++i) names += (i ? ", " : "") + unused[i];
+    for (size_t i = 0; i < unused.size() && i < 8; ++i)
+      names += fmt::format("{}{}", i ? ", " : "", unused[i]);
     if (unused.size() > 8) names += fmt::format(", ... ({} more)", unused.size() - 8);
     warnings.push_back(
         fmt::format("skin '{}': {} joints skin no vertex: {}", skin.name, unused.size(), names));
@@ -256,10 +257,12 @@ std::string format_scene_info(const nlohmann::json& info) {
   for (const auto& c : info["clips"]) {
     std::string interpolations;
     for (const auto& i : c["interpolations"])
-      interpolations += (interpolations.empty() ? "" : "/") + i.get<std::string>();
+      interpolations +=
+          fmt::format("{}{}", interpolations.empty() ? "" : "/", i.get<std::string>());
     const std::string name = c["name"].get<std::string>();
     line(fmt::format("  [{}] {}: {:.4g} s, {} channels, {} keys, {}; frames {}-{} at {:g} fps",
-                     c["index"].get<size_t>(), name.empty() ? "(unnamed)" : "'" + name + "'",
+                     c["index"].get<size_t>(),
+                     name.empty() ? std::string("(unnamed)") : fmt::format("'{}'", name),
                      c["duration"].get<double>(), c["channels"].get<size_t>(),
                      c["keys"].get<size_t>(), interpolations, c["frames"]["first"].get<int>(),
                      c["frames"]["last"].get<int>(), c["frames"]["fps"].get<double>()));
@@ -277,12 +280,12 @@ std::string format_scene_info(const nlohmann::json& info) {
   if (!info["warnings"].empty()) {
     line("");
     line("Warnings:");
-    for (const auto& w : info["warnings"]) line("  - " + w.get<std::string>());
+    for (const auto& w : info["warnings"]) line(fmt::format("  - {}", w.get<std::string>()));
   }
   if (!info["errors"].empty()) {
     line("");
     line("Errors:");
-    for (const auto& e : info["errors"]) line("  - " + e.get<std::string>());
+    for (const auto& e : info["errors"]) line(fmt::format("  - {}", e.get<std::string>()));
   }
   return out;
 }

@@ -92,8 +92,8 @@ TEST(CpuSkinner, PoseMeshesMovesRigidMeshesByTheirNode) {
   HandRig rig;
   Mesh rigid;
   rigid.node = 1;
-  rigid.positions = {{1, 0, 0}};
-  rigid.normals = {{1, 1, 0}};
+  rigid.positions.push_back(glm::vec3(1, 0, 0));
+  rigid.normals.push_back(glm::vec3(1, 1, 0));
   rig.scene.meshes.push_back(rigid);
   const auto out = cpu_pose_meshes(rig.scene, rig.pose());
   ASSERT_EQ(out.size(), 2u);

@@ -1,0 +1,5 @@
+# Benchmarks (Google Benchmark): built with the project, run by hand, never by CTest.
+find_package(benchmark REQUIRED)
+add_executable(bake_bench bake_bench.cpp)
+target_compile_definitions(bake_bench PRIVATE SKINBAKE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets")
+target_link_libraries(bake_bench PRIVATE skinbake_lib benchmark::benchmark)
