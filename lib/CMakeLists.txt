@@ -30,6 +30,7 @@ add_library(skinbake_lib STATIC
   import/gltf_accessor.cpp
   import/gltf_import.cpp
   import/influence_packing.cpp
+  import/input_file.cpp
   import/load_scene.cpp
   anim/sampler.cpp
   gl/gl_context.cpp
@@ -47,6 +48,7 @@ add_library(skinbake_lib STATIC
   bake/bake.cpp
   cache/atomic_file.cpp
   cache/cache_writer.cpp
+  cache/flat_cache.cpp
   cache/pc2_writer.cpp
   cache/mdd_writer.cpp
   cache/npy_writer.cpp

@@ -1,13 +1,12 @@
 // NumPy .npy, format 1.0: "\x93NUMPY", version 1.0, uint16 header length, a Python dict literal
 // padded with spaces to a 64-byte boundary and ended by '\n'; then float32 little-endian data,
 // C order, shape (frames, points, 3). Normals, when asked, go to a second array beside it.
-#include <stdexcept>
+#include <optional>
 
 #include <fmt/format.h>
 
-#include "cache/atomic_file.h"
-#include "cache/byte_order.h"
 #include "cache/cache_writers.h"
+#include "cache/flat_cache.h"
 
 namespace skinbake {
 namespace {
@@ -27,40 +26,25 @@ std::string npy_header(int frames, size_t points) {
 class NpyWriter : public CacheWriter {
  public:
   NpyWriter(const std::filesystem::path& path, const CacheLayout& layout)
-      : positions_(path), layout_(layout) {
-    positions_.write(npy_header(layout.frame_count, layout.vertices));
-    if (layout.normals) {
-      std::filesystem::path normals_path =
-          path.parent_path() / (path.stem().string() + "_normals.npy");
-      normals_ = std::make_unique<AtomicFile>(normals_path);
-      normals_->write(npy_header(layout.frame_count, layout.vertices));
-    }
+      : positions_(path, npy_header(layout.frame_count, layout.vertices), layout.frame_count,
+                   false) {
+    if (layout.normals)
+      normals_.emplace(path.parent_path() / (path.stem().string() + "_normals.npy"),
+                       npy_header(layout.frame_count, layout.vertices), layout.frame_count, false);
   }
   void write_frame(int, double, std::span<const glm::vec3> positions,
                    std::span<const glm::vec3> normals) override {
-    write(positions_, positions);
-    if (normals_) write(*normals_, normals);
-    ++written_;
+    positions_.write_frame(positions);
+    if (normals_) normals_->write_frame(normals);
   }
   void finish() override {
-    if (written_ != layout_.frame_count)
-      throw std::logic_error("NPY: frame count differs from the header");
-    positions_.commit();
-    if (normals_) normals_->commit();
+    positions_.finish();
+    if (normals_) normals_->finish();
   }
 
  private:
-  void write(AtomicFile& file, std::span<const glm::vec3> values) {
-    buffer_.clear();
-    for (const glm::vec3& v : values)
-      for (int c = 0; c < 3; ++c) put_f32(buffer_, v[c], false);
-    file.write(buffer_);
-  }
-  AtomicFile positions_;
-  std::unique_ptr<AtomicFile> normals_;
-  CacheLayout layout_;
-  std::string buffer_;
-  int written_ = 0;
+  FlatCacheWriter positions_;
+  std::optional<FlatCacheWriter> normals_;
 };
 
 }  // namespace

@@ -86,6 +86,24 @@ Shader compile_shader(GLenum type, const std::string& source, const std::string&
   return shader;
 }
 
+Program link_program(std::initializer_list<const Shader*> shaders,
+                     const std::function<void(GLuint)>& before_link, const std::string& name) {
+  Program program(glCreateProgram());
+  for (const Shader* shader : shaders) glAttachShader(program.id(), shader->id());
+  if (before_link) before_link(program.id());
+  glLinkProgram(program.id());
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[4096] = {};
+    glGetProgramInfoLog(program.id(), sizeof(log), nullptr, log);
+    std::string first(log);
+    throw GlContextError(fmt::format("program {} does not link on this GL: {}", name,
+                                     first.substr(0, first.find('\n'))));
+  }
+  return program;
+}
+
 void check_error(const char* what) {
   const GLenum error = glGetError();
   if (error != GL_NO_ERROR)

@@ -2,6 +2,8 @@
 // deleted with its owner; moving transfers ownership. A GL context must be current.
 #pragma once
 
+#include <functional>
+#include <initializer_list>
 #include <string>
 #include <utility>
 
@@ -83,6 +85,11 @@ class Fence {
 
 // Compiles `source` as a shader of `type`; throws GlError with the compiler log and `name`.
 Shader compile_shader(GLenum type, const std::string& source, const std::string& name);
+
+// Links `shaders` into a program; `before_link` may bind attribute locations or transform
+// feedback varyings. Throws GlContextError with the linker log and `name`.
+Program link_program(std::initializer_list<const Shader*> shaders,
+                     const std::function<void(GLuint)>& before_link, const std::string& name);
 
 // Throws GlContextError if glGetError reports an error; `what` names the operation. Checked in
 // debug builds through SKINBAKE_GL_CHECK (release builds skip the round trip).

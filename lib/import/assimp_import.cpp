@@ -20,6 +20,7 @@
 #include "core/error.h"
 #include "import/collada_file.h"
 #include "import/influence_packing.h"
+#include "import/input_file.h"
 
 namespace skinbake {
 namespace {
@@ -462,12 +463,7 @@ bool is_assimp_extension(const std::string& extension) {
 }
 
 Scene import_assimp(const std::string& path, Diagnostics& diagnostics) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{}: no such file", path));
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(fmt::format("{}: is a directory, not an asset", path));
-  if (!std::ifstream(path, std::ios::binary))
-    throw InputError(fmt::format("{}: cannot be opened for reading", path));
+  require_readable_file(path);
 
   // COLLADA is read once by skinbake too: clear errors for what Assimp lets through, and the
   // file's own matrix keys.

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "import/gltf_accessor.h"
 #include "import/influence_packing.h"
+#include "import/input_file.h"
 
 namespace skinbake {
 namespace {
@@ -43,12 +44,7 @@ bool starts_with_glb_magic(const std::string& path) {
 }
 
 tinygltf::Model load_model(const std::string& path, Diagnostics& diagnostics) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(fmt::format("{}: no such file", path));
-  if (std::filesystem::is_directory(path, ec))
-    throw InputError(fmt::format("{}: is a directory, not an asset", path));
-  if (!std::ifstream(path, std::ios::binary))
-    throw InputError(fmt::format("{}: cannot be opened for reading", path));
+  require_readable_file(path);
 
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_image_encoded, nullptr);

@@ -22,26 +22,20 @@ gl::Buffer upload(const std::vector<T>& data) {
 }
 
 gl::Program link_bake_program() {
-  gl::Shader vertex =
+  const gl::Shader vertex =
       gl::compile_shader(GL_VERTEX_SHADER, shader_source("bake_skin.vert"), "bake_skin.vert");
-  gl::Program program(glCreateProgram());
-  glAttachShader(program.id(), vertex.id());
-  const std::pair<GLuint, const char*> attributes[] = {
-      {kPosition, "a_position"}, {kNormal, "a_normal"},     {kJoints0, "a_joints0"},
-      {kJoints1, "a_joints1"},   {kWeights0, "a_weights0"}, {kWeights1, "a_weights1"}};
-  for (const auto& [location, name] : attributes)
-    glBindAttribLocation(program.id(), location, name);
-  const char* varyings[] = {"v_position", "v_normal"};
-  glTransformFeedbackVaryings(program.id(), 2, varyings, GL_SEPARATE_ATTRIBS);
-  glLinkProgram(program.id());
-  GLint ok = GL_FALSE;
-  glGetProgramiv(program.id(), GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096] = {};
-    glGetProgramInfoLog(program.id(), sizeof(log), nullptr, log);
-    throw GlContextError(std::string("the skinning program does not link on this GL: ") + log);
-  }
-  return program;
+  return gl::link_program(
+      {&vertex},
+      [](GLuint program) {
+        const std::pair<GLuint, const char*> attributes[] = {
+            {kPosition, "a_position"}, {kNormal, "a_normal"},     {kJoints0, "a_joints0"},
+            {kJoints1, "a_joints1"},   {kWeights0, "a_weights0"}, {kWeights1, "a_weights1"}};
+        for (const auto& [location, name] : attributes)
+          glBindAttribLocation(program, location, name);
+        const char* varyings[] = {"v_position", "v_normal"};
+        glTransformFeedbackVaryings(program, 2, varyings, GL_SEPARATE_ATTRIBS);
+      },
+      "bake_skin");
 }
 
 // Appends one joint's 7 texels: the skin matrix's columns, then its normal matrix's columns.
