@@ -1,5 +1,7 @@
-// A dlopen()ed shared library, closed when destroyed (RTLD_LOCAL: its symbols stay out of the
-// global namespace, so two GL implementations never mix).
+// A dlopen()ed shared library (RTLD_LOCAL: its symbols stay out of the global namespace, so two
+// GL implementations never mix). It is never dlclose()d: GL drivers leave threads and atexit
+// handlers behind and do not support being unloaded, and leak checkers need the module mapped
+// to name what it holds at exit.
 #pragma once
 
 #include <stdexcept>
@@ -22,9 +24,7 @@ class DynamicLibrary {
                                (why ? std::string(": ") + why : std::string()));
     }
   }
-  ~DynamicLibrary() {
-    if (handle_) dlclose(handle_);
-  }
+  ~DynamicLibrary() = default;
   DynamicLibrary(const DynamicLibrary&) = delete;
   DynamicLibrary& operator=(const DynamicLibrary&) = delete;
 

@@ -150,6 +150,34 @@ TEST(CliBakeFailures, ExitCodesAndNothingWritten) {
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
+TEST(CliBakeOptions, RigidMeshesNormalsAndDevices) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  test::TempDir dir;
+  // An asset without skins: nothing to bake unless rigid meshes are asked for.
+  const std::string rigid =
+      (test::shared_assets() / "gltf/03_all_animations/03_all_animations.gltf").string();
+  auto r = run_skinbake({"bake", rigid, (dir / "r.pc2").string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--include-rigid"), std::string::npos) << r.err;
+  r = run_skinbake({"bake", rigid, (dir / "r.pc2").string(), "--include-rigid", "--frames", "0-2"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_pc2(dir / "r.pc2").points, 518);  // SOURCES.md: 518 vertices
+  // OBJ with normals: every frame file has as many vn as v lines, and faces use both.
+  r = run_skinbake({"bake", kTube, (dir / "seq.obj").string(), "--frames", "7", "--normals"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string obj = test::read_file(dir / "seq_0007.obj");
+  size_t v = 0, vn = 0;
+  for (size_t at = obj.find("\nv "); at != std::string::npos; at = obj.find("\nv ", at + 1)) ++v;
+  for (size_t at = obj.find("\nvn "); at != std::string::npos; at = obj.find("\nvn ", at + 1)) ++vn;
+  EXPECT_EQ(v, 2112u);
+  EXPECT_EQ(vn, 2112u);
+  EXPECT_NE(obj.find("\nf 1/1/1 "), std::string::npos);
+  // A device that does not exist: exit 3 and says so.
+  r = run_skinbake({"bake", kTube, (dir / "d.pc2").string(), "--gl", "egl", "--device", "99"});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("--device 99 does not exist"), std::string::npos) << r.err;
+}
+
 TEST(CliBakeMemory, PeakRssDoesNotGrowWithTheFrameCount) {
   test::TempDir dir;
   const auto small = run_skinbake({"bake", kTube, (dir / "a.pc2").string(), "--frames", "0-9"});
