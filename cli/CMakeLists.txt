@@ -3,6 +3,7 @@ add_executable(skinbake
   main.cpp
   info_command.cpp
   bake_command.cpp
+  render_command.cpp
   frame_options.cpp
 )
 target_link_libraries(skinbake PRIVATE skinbake_lib CLI11::CLI11)

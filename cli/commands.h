@@ -18,4 +18,8 @@ RunFunction add_info_command(CLI::App& app);
 //  [--skinner gpu|cpu] [--gl auto|egl|osmesa] [--device N] [--verbose] [--quiet]`
 RunFunction add_bake_command(CLI::App& app);
 
+// `skinbake render ASSET OUTDIR [frame options] [--size WxH] [--format] [--pattern] [--camera]
+//  [--fov] [--background] [--msaa] [--shading] [--depth] [--resume] [--gl] [--device] [--quiet]`
+RunFunction add_render_command(CLI::App& app);
+
 }  // namespace skinbake::cli

@@ -15,7 +15,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", skinbake::kVersion);
   app.require_subcommand(1);
   std::vector<skinbake::cli::RunFunction> commands = {skinbake::cli::add_info_command(app),
-                                                      skinbake::cli::add_bake_command(app)};
+                                                      skinbake::cli::add_bake_command(app),
+                                                      skinbake::cli::add_render_command(app)};
 
   try {
     app.parse(argc, argv);

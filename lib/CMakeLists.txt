@@ -45,6 +45,10 @@ add_library(skinbake_lib STATIC
   skin/cpu_skinner.cpp
   skin/gpu_skinner.cpp
   report/scene_info.cpp
+  image/image_io.cpp
+  render/camera.cpp
+  render/renderer.cpp
+  render/render_sequence.cpp
   bake/bake.cpp
   cache/atomic_file.cpp
   cache/cache_writer.cpp
@@ -60,6 +64,6 @@ target_include_directories(skinbake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMA
 target_compile_definitions(skinbake_lib PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 target_link_libraries(skinbake_lib
   PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt skinbake_glad ${CMAKE_DL_LIBS}
-  PRIVATE skinbake_tinygltf assimp::assimp pugixml::pugixml)
+  PRIVATE skinbake_tinygltf assimp::assimp pugixml::pugixml PkgConfig::OpenImageIO OpenSSL::Crypto)
 
 configure_file(core/version.h.in core/version.h @ONLY)

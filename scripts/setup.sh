@@ -9,7 +9,7 @@ PACKAGES=(
   libtinygltf-dev libstb-dev nlohmann-json3-dev
   libassimp-dev libpugixml-dev
   libglm-dev
-  libopenimageio-dev openimageio-tools
+  libopenimageio-dev openimageio-tools libssl-dev
   libegl-dev libegl1-mesa-dev libgl-dev libosmesa6-dev libgl1-mesa-dri libglx-mesa0
   libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -195,6 +195,23 @@ void GpuSkinner::submit(const Pose& pose) {
   ++in_flight_;
 }
 
+GpuSkinner::Output GpuSkinner::oldest_output() const {
+  if (in_flight_ == 0) throw std::logic_error("GpuSkinner::oldest_output with nothing in flight");
+  const Slot& slot = slots_[(next_slot_ + kFramesInFlight - in_flight_) % kFramesInFlight];
+  return Output{slot.out_positions.id(), slot.out_normals.id()};
+}
+
+void GpuSkinner::discard() {
+  if (in_flight_ == 0) throw std::logic_error("GpuSkinner::discard with nothing in flight");
+  --in_flight_;  // later GL commands are ordered after the skinning: no wait needed
+}
+
+std::vector<size_t> GpuSkinner::first_vertices() const {
+  std::vector<size_t> firsts;
+  for (const MeshBuffers& b : meshes_) firsts.push_back(b.first_vertex);
+  return firsts;
+}
+
 void GpuSkinner::retrieve(std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals) {
   if (in_flight_ == 0) throw std::logic_error("GpuSkinner::retrieve with nothing in flight");
   Slot& slot = slots_[(next_slot_ + kFramesInFlight - in_flight_) % kFramesInFlight];

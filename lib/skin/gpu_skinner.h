@@ -34,6 +34,17 @@ class GpuSkinner {
   // (zero where a mesh has none) out, vertices of the meshes in order.
   void retrieve(std::vector<glm::vec3>& positions, std::vector<glm::vec3>& normals);
 
+  // The GPU buffers of the oldest queued frame (tightly packed vec3 per vertex, in mesh order),
+  // for drawing straight from them; discard() then drops that frame without reading it back.
+  struct Output {
+    GLuint positions = 0, normals = 0;
+  };
+  Output oldest_output() const;
+  void discard();
+
+  // First vertex of each uploaded mesh in the output buffers, in the order given.
+  std::vector<size_t> first_vertices() const;
+
  private:
   struct MeshBuffers {
     int mesh = -1;

@@ -179,6 +179,10 @@ TEST(CliBakeOptions, RigidMeshesNormalsAndDevices) {
 }
 
 TEST(CliBakeMemory, PeakRssDoesNotGrowWithTheFrameCount) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP()
+      << "peak RSS is not meaningful under AddressSanitizer (its quarantine holds freed memory)";
+#endif
   test::TempDir dir;
   const auto small = run_skinbake({"bake", kTube, (dir / "a.pc2").string(), "--frames", "0-9"});
   const auto large = run_skinbake({"bake", kTube, (dir / "b.pc2").string(), "--frames", "0-999"});

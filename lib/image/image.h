@@ -1,0 +1,23 @@
+// Images as the renderer produces them and the writers take them: linear RGBA float, rows top
+// to bottom, with an optional depth plane.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace skinbake {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<float> rgba;   // width * height * 4, linear, straight (not premultiplied) alpha
+  std::vector<float> depth;  // empty or width * height, eye-space distance in scene units
+};
+
+// 8-bit RGBA straight from a file, for textures.
+struct DecodedImage {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;  // width * height * 4, as stored (sRGB for colour textures)
+};
+
+}  // namespace skinbake

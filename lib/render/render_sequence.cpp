@@ -1,0 +1,125 @@
+#include "render/render_sequence.h"
+
+#include <fstream>
+#include <regex>
+
+#include <fmt/format.h>
+#include <openssl/evp.h>
+
+#include "anim/frame_range.h"
+#include "cache/atomic_file.h"
+#include "core/error.h"
+#include "core/version.h"
+
+namespace skinbake {
+
+std::string frame_file_name(const std::string& pattern, int frame, ImageFormat format) {
+  static const std::regex spec("%(0?)([0-9]*)d");
+  std::smatch m;
+  std::string name = pattern;
+  if (std::regex_search(pattern, m, spec)) {
+    const int width = m[2].str().empty() ? 0 : std::stoi(m[2].str());
+    const std::string number = m[1].str().empty() ? fmt::format("{:{}d}", frame, width)
+                                                  : fmt::format("{:0{}d}", frame, width);
+    name = m.prefix().str() + number + m.suffix().str();
+  } else {
+    name += fmt::format("_{:04d}", frame);  // no placeholder: append the frame number
+  }
+  return name + image_extension(format);
+}
+
+std::string sha256_of_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot be read", path.string()));
+  EVP_MD_CTX* context = EVP_MD_CTX_new();
+  EVP_DigestInit_ex(context, EVP_sha256(), nullptr);
+  std::vector<char> buffer(1 << 16);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    EVP_DigestUpdate(context, buffer.data(), static_cast<size_t>(in.gcount()));
+  }
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_DigestFinal_ex(context, digest, &length);
+  EVP_MD_CTX_free(context);
+  std::string hex;
+  for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
+  return hex;
+}
+
+RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOptions& options,
+                                     Diagnostics& diagnostics,
+                                     const std::function<void(int, int)>& progress) {
+  const FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
+  const FrameRange& range = selection.range;
+  const RenderSettings& settings = options.settings;
+  if (settings.width < 1 || settings.height < 1 || settings.width > 16384 ||
+      settings.height > 16384)
+    throw InputError(
+        fmt::format("--size {}x{} is outside 1x1 .. 16384x16384", settings.width, settings.height));
+  std::error_code ec;
+  std::filesystem::create_directories(options.output_dir, ec);
+  if (!std::filesystem::is_directory(options.output_dir))
+    throw OutputError(
+        fmt::format("{}: cannot be created as an output folder", options.output_dir.string()));
+  auto pose_at = [&](int frame) {
+    return selection.clip ? sample_clip(scene, scene.clips[*selection.clip], range.time(frame))
+                          : rest_pose(scene);
+  };
+
+  RenderSequenceReport report;
+  const std::unique_ptr<GlContext> context = create_gl_context(options.gl);
+  report.gl = context->info();
+  Renderer renderer(scene, settings, diagnostics);
+
+  // One camera for the whole sequence: the union of the skinned bounds over every frame.
+  Bounds bounds;
+  for (int frame = range.first; frame <= range.last; ++frame) {
+    const Bounds b = renderer.bounds(pose_at(frame));
+    if (!b.empty()) bounds.add(b.lo), bounds.add(b.hi);
+  }
+  const double aspect = static_cast<double>(settings.width) / settings.height;
+  report.camera = frame_bounds(bounds, options.camera, options.fov, aspect);
+
+  nlohmann::json frames = nlohmann::json::array();
+  for (int frame = range.first; frame <= range.last; ++frame) {
+    const std::string name = frame_file_name(options.pattern, frame, options.format);
+    const std::filesystem::path path = options.output_dir / name;
+    frames.push_back({{"frame", frame}, {"time", range.time(frame)}, {"file", name}});
+    if (options.resume && std::filesystem::exists(path)) {
+      ++report.skipped;
+    } else {
+      write_image(path, options.format, renderer.render(pose_at(frame), report.camera),
+                  options.depth);
+      ++report.rendered;
+    }
+    if (progress) progress(frame - range.first + 1, range.count());
+  }
+
+  nlohmann::json& manifest = report.manifest;
+  manifest["skinbake_version"] = kVersion;
+  manifest["asset"] = {{"path", scene.source}, {"sha256", sha256_of_file(scene.source)}};
+  manifest["clip"] =
+      selection.clip ? nlohmann::json(scene.clips[*selection.clip].name) : nlohmann::json(nullptr);
+  manifest["fps"] = range.fps;
+  manifest["frames"] = frames;
+  manifest["image"] = {{"width", settings.width},
+                       {"height", settings.height},
+                       {"format", image_extension(options.format)},
+                       {"msaa", renderer.samples()}};
+  const Camera& camera = report.camera;
+  manifest["camera"] = {{"position", {camera.position.x, camera.position.y, camera.position.z}},
+                        {"target", {camera.target.x, camera.target.y, camera.target.z}},
+                        {"up", {camera.up.x, camera.up.y, camera.up.z}},
+                        {"fov_y", camera.fov_y}};
+  manifest["gl"] = {{"backend", report.gl.backend},
+                    {"renderer", report.gl.renderer},
+                    {"version", report.gl.version}};
+  manifest["options"] = options.command_options;
+  AtomicFile file(options.output_dir / "manifest.json");
+  file.write(manifest.dump(2) + "\n");
+  file.commit();
+  return report;
+}
+
+}  // namespace skinbake

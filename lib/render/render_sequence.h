@@ -1,0 +1,53 @@
+// `skinbake render`: one image per frame of the GPU-skinned animation, named by absolute frame
+// number, plus manifest.json (written last, atomically).
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/diagnostics.h"
+#include "gl/gl_context.h"
+#include "image/image_io.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+
+namespace skinbake {
+
+struct RenderSequenceOptions {
+  std::filesystem::path output_dir;
+  std::string clip, frames;
+  double fps = 30.0;
+  RenderSettings settings;
+  ImageFormat format = ImageFormat::kPng;
+  std::string pattern = "frame_%04d";  // printf-style %d / %0Nd for the frame number
+  std::string camera = "auto";
+  double fov = 40.0;    // vertical, degrees
+  bool depth = false;   // EXR: add a Z channel
+  bool resume = false;  // skip frames whose files exist (complete: they are renamed into place)
+  GlOptions gl;
+  nlohmann::json command_options;  // recorded verbatim in the manifest
+};
+
+struct RenderSequenceReport {
+  int rendered = 0, skipped = 0;
+  GlContextInfo gl;
+  Camera camera;
+  nlohmann::json manifest;
+};
+
+// The file name of `frame` for `pattern` (printf-style %d, %0Nd; other text kept) plus extension.
+std::string frame_file_name(const std::string& pattern, int frame, ImageFormat format);
+
+// Renders the sequence; `progress(done, total)` after each frame. Throws InputError,
+// GlContextError or OutputError.
+RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOptions& options,
+                                     Diagnostics& diagnostics,
+                                     const std::function<void(int, int)>& progress = {});
+
+// SHA-256 of a file's bytes, lowercase hex (OpenSSL); throws InputError when unreadable.
+std::string sha256_of_file(const std::filesystem::path& path);
+
+}  // namespace skinbake

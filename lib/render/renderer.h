@@ -1,0 +1,63 @@
+// Offscreen rendering of a posed scene: skin on the GPU (GpuSkinner's transform feedback), draw
+// the skinned vertices straight from its buffers into a multisampled framebuffer, resolve, and
+// read back a linear float image. Needs a current GL context that outlives the renderer.
+#pragma once
+
+#include <map>
+#include <vector>
+
+#include "core/diagnostics.h"
+#include "gl/gl_objects.h"
+#include "image/image.h"
+#include "render/camera.h"
+#include "skin/gpu_skinner.h"
+
+namespace skinbake {
+
+enum class Shading { kLit, kNormals, kUnlit };
+Shading parse_shading(const std::string& name);  // "lit" | "normals" | "unlit"; throws InputError
+
+struct RenderSettings {
+  int width = 1024, height = 1024;
+  int msaa = 4;  // samples per pixel (1 = none)
+  Shading shading = Shading::kLit;
+  glm::vec4 background{0.18f, 0.18f, 0.18f, 1.0f};  // linear RGBA; alpha 0 = transparent
+};
+
+class Renderer {
+ public:
+  // Uploads every mesh of `scene` (skinned and rigid) and decodes its textures (a texture that
+  // cannot be decoded is a warning in `diagnostics`; its materials use their factor alone).
+  Renderer(const Scene& scene, const RenderSettings& settings, Diagnostics& diagnostics);
+
+  // World-space bounds of every mesh at `pose` (from the GPU-skinned vertices).
+  Bounds bounds(const Pose& pose);
+
+  // The image of the scene at `pose` seen by `camera`; depth holds eye-space distance (0 where
+  // nothing was drawn).
+  Image render(const Pose& pose, const Camera& camera);
+
+  int samples() const { return samples_; }
+
+ private:
+  struct MeshDraw {
+    size_t first_vertex = 0, vertices = 0, triangles = 0;
+    gl::Buffer indices, uvs, colors;
+    int texture = -1;  // index into textures_, -1 none
+    glm::vec4 factor{1.0f};
+  };
+  const Scene& scene_;
+  RenderSettings settings_;
+  GpuSkinner skinner_;
+  std::vector<MeshDraw> draws_;
+  std::map<int, gl::Texture> textures_;  // by scene image index
+  gl::Program program_;
+  gl::VertexArray vao_;
+  gl::Framebuffer msaa_fbo_, resolve_fbo_;
+  gl::Renderbuffer msaa_color_, msaa_distance_, msaa_depth_, resolve_color_, resolve_distance_,
+      resolve_depth_;
+  int samples_ = 1;
+  std::vector<glm::vec3> scratch_positions_, scratch_normals_;
+};
+
+}  // namespace skinbake

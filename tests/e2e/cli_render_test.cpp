@@ -1,0 +1,264 @@
+// `skinbake render` through the real binary: image sizes and channels, the auto camera framing
+// every frame, motion, transparency, linear EXR, determinism across runs and backends, resume, a
+// CPU projection of the CPU-skinned mesh, and every shared asset.
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "anim/sampler.h"
+#include "image/image_io.h"
+#include "import/load_scene.h"
+#include "skin/cpu_skinner.h"
+#include "support/broken_assets.h"
+#include "support/gltf_json.h"
+#include "support/image_read.h"
+#include "support/run_command.h"
+#include "support/temp_dir.h"
+#include "support/test_paths.h"
+
+namespace skinbake {
+namespace {
+
+using test::run_skinbake;
+
+const std::string kTube = (test::source_dir() / "examples/tube/tube.gltf").string();
+const float kGrey =
+    std::round(0.46f * 255.0f) / 255.0f;  // the default background, as stored in PNG
+const float kBackground[3] = {kGrey, kGrey, kGrey};
+
+// Silhouette non-empty and at least `margin` pixels away from every border.
+void expect_framed(const test::ReadImage& image, int margin, const std::string& what) {
+  const std::vector<bool> mask = test::silhouette(image, kBackground);
+  size_t inside = 0, near_border = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) {
+      if (!mask[static_cast<size_t>(y) * image.width + x]) continue;
+      ++inside;
+      if (x < margin || y < margin || x >= image.width - margin || y >= image.height - margin)
+        ++near_border;
+    }
+  EXPECT_GT(inside, 20u) << what << ": empty silhouette";
+  EXPECT_EQ(near_border, 0u) << what << ": silhouette touches the border margin";
+}
+
+double mean_abs_difference(const test::ReadImage& a, const test::ReadImage& b) {
+  double sum = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) sum += std::abs(a.pixels[i] - b.pixels[i]);
+  return sum / a.pixels.size();
+}
+
+TEST(CliRender, TubeSequenceIsFramedMovesAndHasAManifest) {
+  test::TempDir dir;
+  const auto r =
+      run_skinbake({"render", kTube, dir.path().string(), "--size", "128x96", "--frames", "0-60"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json manifest = nlohmann::json::parse(test::read_file(dir / "manifest.json"));
+  ASSERT_EQ(manifest["frames"].size(), 61u);
+  EXPECT_EQ(manifest["asset"]["sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(manifest["image"]["width"], 128);
+  EXPECT_FALSE(manifest["gl"]["renderer"].get<std::string>().empty());
+  test::ReadImage previous;
+  for (int frame = 0; frame <= 60; frame += 6) {
+    const std::string name = manifest["frames"][frame]["file"];
+    EXPECT_EQ(name, fmt::format("frame_{:04d}.png", frame));
+    const test::ReadImage image = test::read_image(dir / name);
+    ASSERT_EQ(image.width, 128);
+    ASSERT_EQ(image.height, 96);
+    ASSERT_EQ(image.channels, 4);
+    EXPECT_NEAR(image.at(0, 0, 0), kGrey, 0.5f / 255) << "background";
+    expect_framed(image, 2, name);
+    if (!previous.pixels.empty()) {
+      EXPECT_GT(mean_abs_difference(image, previous), 1e-4) << name << " did not move";
+    }
+    previous = image;
+  }
+}
+
+TEST(CliRender, TransparentBackgroundAndLinearExr) {
+  test::TempDir dir;
+  auto r = run_skinbake({"render", kTube, (dir / "png").string(), "--size", "64x64", "--frames",
+                         "9", "--background", "transparent", "--msaa", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_skinbake({"render", kTube, (dir / "exr").string(), "--size", "64x64", "--frames", "9",
+                    "--background", "transparent", "--msaa", "1", "--format", "exr", "--depth"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const test::ReadImage png = test::read_image(dir / "png/frame_0009.png");
+  const test::ReadImage exr = test::read_image(dir / "exr/frame_0009.exr");
+  ASSERT_EQ(png.channels, 4);
+  ASSERT_EQ(exr.channels, 5);  // RGBA + Z
+  size_t transparent = 0, opaque = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const float alpha = png.at(x, y, 3);
+      if (alpha == 0.0f) {
+        ++transparent;
+        EXPECT_EQ(exr.at(x, y, 3), 0.0f);
+        EXPECT_EQ(exr.at(x, y, 4), 0.0f);  // no depth where nothing was drawn
+      } else if (alpha == 1.0f) {
+        ++opaque;
+        EXPECT_GT(exr.at(x, y, 4), 0.1f);  // eye distance in metres
+        // The PNG holds the sRGB encoding of the EXR's linear value (half float: 3 levels of
+        // slack).
+        for (int c = 0; c < 3; ++c)
+          EXPECT_NEAR(png.at(x, y, c), linear_to_srgb(exr.at(x, y, c)), 3.0f / 255)
+              << x << "," << y;
+      }
+    }
+  EXPECT_GT(transparent, 1000u);
+  EXPECT_GT(opaque, 50u);
+}
+
+TEST(CliRender, DeterministicAndBackendsAgree) {
+  test::TempDir dir;
+  for (const char* run : {"egl1", "egl2", "osmesa"}) {
+    const std::string backend = std::string(run).substr(0, std::string(run).find_first_of("12"));
+    const auto r = run_skinbake({"render", kTube, (dir / run).string(), "--size", "96x96",
+                                 "--frames", "12-13", "--gl", backend});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* frame : {"frame_0012.png", "frame_0013.png"}) {
+    EXPECT_TRUE(test::read_file(dir / "egl1" / frame) == test::read_file(dir / "egl2" / frame))
+        << frame << " differs between runs";
+    const test::ReadImage a = test::read_image(dir / "egl1" / frame),
+                          b = test::read_image(dir / "osmesa" / frame);
+    float worst = 0;
+    for (size_t i = 0; i < a.pixels.size(); ++i)
+      worst = std::max(worst, std::abs(a.pixels[i] - b.pixels[i]));
+    EXPECT_LE(worst, 3.0f / 255) << frame << ": EGL and OSMesa differ";
+  }
+}
+
+TEST(CliRender, ResumeSkipsCompleteFrames) {
+  test::TempDir dir;
+  auto r = run_skinbake(
+      {"render", kTube, dir.path().string(), "--size", "32x32", "--frames", "0-4", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::filesystem::remove(dir / "frame_0003.png");
+  r = run_skinbake(
+      {"render", kTube, dir.path().string(), "--size", "32x32", "--frames", "0-4", "--resume"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("1 frames rendered, 4 skipped"), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "frame_0003.png"));
+}
+
+TEST(CliRender, SilhouetteMatchesACpuProjectionOfTheCpuSkinnedMesh) {
+  test::TempDir dir;
+  constexpr int kSize = 256;
+  const auto r = run_skinbake(
+      {"render", kTube, dir.path().string(), "--size", "256x256", "--frames", "0", "--msaa", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json camera =
+      nlohmann::json::parse(test::read_file(dir / "manifest.json"))["camera"];
+  auto vec = [](const nlohmann::json& j) {
+    return glm::dvec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  };
+  const glm::dmat4 view =
+      glm::lookAt(vec(camera["position"]), vec(camera["target"]), vec(camera["up"]));
+  const glm::dmat4 projection =
+      glm::perspective(glm::radians(camera["fov_y"].get<double>()), 1.0, 0.01, 1000.0);
+
+  Diagnostics diagnostics;
+  const Scene scene = load_scene(kTube, diagnostics);
+  const auto posed = cpu_pose_meshes(scene, sample_clip(scene, scene.clips[0], 0.0));
+  std::vector<bool> expected(kSize * kSize, false);
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    std::vector<glm::dvec2> screen;
+    for (const glm::vec3& p : posed[m].positions) {
+      const glm::dvec4 clip = projection * view * glm::dvec4(p, 1.0);
+      screen.emplace_back((clip.x / clip.w * 0.5 + 0.5) * kSize,
+                          (0.5 - clip.y / clip.w * 0.5) * kSize);
+    }
+    const auto& idx = scene.meshes[m].indices;
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const glm::dvec2 a = screen[idx[t]], b = screen[idx[t + 1]], c = screen[idx[t + 2]];
+      auto edge = [](glm::dvec2 p, glm::dvec2 q, glm::dvec2 r) {
+        return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+      };
+      const double area = edge(a, b, c);
+      if (area == 0) continue;
+      const int x0 = std::max(0, int(std::floor(std::min({a.x, b.x, c.x})))),
+                x1 = std::min(kSize - 1, int(std::ceil(std::max({a.x, b.x, c.x}))));
+      const int y0 = std::max(0, int(std::floor(std::min({a.y, b.y, c.y})))),
+                y1 = std::min(kSize - 1, int(std::ceil(std::max({a.y, b.y, c.y}))));
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          const glm::dvec2 p(x + 0.5, y + 0.5);
+          const double w0 = edge(b, c, p) / area, w1 = edge(c, a, p) / area,
+                       w2 = edge(a, b, p) / area;
+          if (w0 >= 0 && w1 >= 0 && w2 >= 0) expected[y * kSize + x] = true;
+        }
+    }
+  }
+  const std::vector<bool> actual =
+      test::silhouette(test::read_image(dir / "frame_0000.png"), kBackground);
+  size_t both = 0, either = 0;
+  for (size_t i = 0; i < actual.size(); ++i)
+    both += actual[i] && expected[i], either += actual[i] || expected[i];
+  ASSERT_GT(either, 500u);
+  EXPECT_GE(double(both) / either, 0.98) << both << " of " << either << " pixels agree";
+}
+
+TEST(CliRender, EverySharedAssetRendersFramed) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  std::vector<std::string> files;
+  for (const auto& f : test::gltf_files_under(test::shared_assets() / "gltf"))
+    files.push_back(f.string());
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(test::shared_assets() / "collada"))
+    if (e.path().extension() == ".dae" && e.path().filename() != "library_animation_clips.dae" &&
+        e.path().filename() != "skin_and_morph.dae")
+      files.push_back(e.path().string());
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    test::TempDir dir;
+    Diagnostics diagnostics;
+    const Scene scene = load_scene(file, diagnostics);
+    // 10 frames a second keeps the long clips (BrainStem: 35 s) quick; every frame is checked.
+    const int last =
+        scene.clips.empty() ? 0 : static_cast<int>(std::floor(scene.clips[0].duration * 10 + 1e-3));
+    const auto r = run_skinbake(
+        {"render", file, dir.path().string(), "--size", "64x64", "--fps", "10", "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    test::ReadImage previous;
+    int moved = 0;
+    for (int frame = 0; frame <= last; ++frame) {
+      const test::ReadImage image = test::read_image(dir / fmt::format("frame_{:04d}.png", frame));
+      ASSERT_EQ(image.width, 64);
+      ASSERT_EQ(image.channels, 4);
+      expect_framed(image, 1, fmt::format("frame {}", frame));
+      if (!previous.pixels.empty()) moved += mean_abs_difference(image, previous) > 0;
+      previous = image;
+    }
+    if (last > 0) {
+      EXPECT_GE(moved, 1)
+          << "no two consecutive frames differ";  // STEP clips change only on their keys
+    }
+  }
+}
+
+TEST(CliRender, BadOptionsExitTwo) {
+  test::TempDir dir;
+  for (const std::vector<std::string>& bad : {std::vector<std::string>{"--size", "12"},
+                                              {"--size", "0x10"},
+                                              {"--format", "gif"},
+                                              {"--camera", "sideways"},
+                                              {"--msaa", "3"},
+                                              {"--shading", "toon"},
+                                              {"--background", "red"},
+                                              {"--fov", "200"}}) {
+    std::vector<std::string> args = {"render", kTube, dir.path().string()};
+    args.insert(args.end(), bad.begin(), bad.end());
+    EXPECT_EQ(run_skinbake(args).exit_code, 2) << bad[0] << " " << bad[1];
+  }
+  EXPECT_EQ(run_skinbake({"render", kTube, dir.path().string(), "--gl", "osmesa"},
+                         {"SKINBAKE_LIBOSMESA=/none"})
+                .exit_code,
+            3);
+}
+
+}  // namespace
+}  // namespace skinbake
