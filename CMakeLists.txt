@@ -33,6 +33,7 @@ find_package(pugixml REQUIRED)
 # OpenImageIO through pkg-config: Debian's CMake package for it names /usr/include/opencv4 as an
 # include directory, which does not exist unless the (large) OpenCV headers are installed.
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)  # SHA-256 of assets in render manifests
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(nlohmann_json 3.10 REQUIRED)

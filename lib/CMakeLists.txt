@@ -46,6 +46,7 @@ add_library(skinbake_lib STATIC
   skin/gpu_skinner.cpp
   report/scene_info.cpp
   image/image_io.cpp
+  image/image_writer_pool.cpp
   render/camera.cpp
   render/renderer.cpp
   render/render_sequence.cpp
@@ -64,6 +65,6 @@ target_include_directories(skinbake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMA
 target_compile_definitions(skinbake_lib PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 target_link_libraries(skinbake_lib
   PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt skinbake_glad ${CMAKE_DL_LIBS}
-  PRIVATE skinbake_tinygltf assimp::assimp pugixml::pugixml PkgConfig::OpenImageIO OpenSSL::Crypto)
+  PRIVATE skinbake_tinygltf assimp::assimp pugixml::pugixml PkgConfig::OpenImageIO OpenSSL::Crypto Threads::Threads)
 
 configure_file(core/version.h.in core/version.h @ONLY)

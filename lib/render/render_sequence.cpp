@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <regex>
+#include <thread>
 
 #include <fmt/format.h>
 #include <openssl/evp.h>
@@ -10,6 +11,7 @@
 #include "cache/atomic_file.h"
 #include "core/error.h"
 #include "core/version.h"
+#include "image/image_writer_pool.h"
 
 namespace skinbake {
 
@@ -81,20 +83,32 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   const double aspect = static_cast<double>(settings.width) / settings.height;
   report.camera = frame_bounds(bounds, options.camera, options.fov, aspect);
 
+  // Pipeline: frame k + 1 is drawn while frame k's pixels come back (pixel buffer objects), and
+  // encoding runs on worker threads (bounded queue, so memory stays flat).
   nlohmann::json frames = nlohmann::json::array();
+  std::vector<int> todo;
   for (int frame = range.first; frame <= range.last; ++frame) {
     const std::string name = frame_file_name(options.pattern, frame, options.format);
-    const std::filesystem::path path = options.output_dir / name;
     frames.push_back({{"frame", frame}, {"time", range.time(frame)}, {"file", name}});
-    if (options.resume && std::filesystem::exists(path)) {
+    if (options.resume && std::filesystem::exists(options.output_dir / name))
       ++report.skipped;
-    } else {
-      write_image(path, options.format, renderer.render(pose_at(frame), report.camera),
-                  options.depth);
-      ++report.rendered;
-    }
-    if (progress) progress(frame - range.first + 1, range.count());
+    else
+      todo.push_back(frame);
   }
+  const int threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  ImageWriterPool writers(threads, 2 * threads);
+  size_t submitted = 0;
+  for (size_t done = 0; done < todo.size(); ++done) {
+    while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight)
+      renderer.submit(pose_at(todo[submitted++]), report.camera);
+    const int frame = todo[done];
+    writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
+                  options.format, renderer.retrieve(), options.depth);
+    ++report.rendered;
+    if (progress) progress(report.skipped + report.rendered, range.count());
+  }
+  writers.finish();
+  if (todo.empty() && progress) progress(range.count(), range.count());
 
   nlohmann::json& manifest = report.manifest;
   manifest["skinbake_version"] = kVersion;

@@ -1,5 +1,7 @@
 #include "render/renderer.h"
 
+#include <stdexcept>
+
 #include <fmt/format.h>
 #include <glm/gtc/type_ptr.hpp>
 
@@ -129,6 +131,15 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     msaa_depth_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, w, h);
     msaa_fbo_ = make_framebuffer(msaa_color_.id(), msaa_distance_.id(), msaa_depth_.id());
   }
+  for (Readback& slot : readbacks_) {
+    for (auto [buffer, channels] : {std::pair{&slot.color, 4}, std::pair{&slot.distance, 1}}) {
+      *buffer = gl::make_buffer();
+      glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer->id());
+      glBufferData(GL_PIXEL_PACK_BUFFER, static_cast<GLsizeiptr>(w) * h * channels * 4, nullptr,
+                   GL_STREAM_READ);
+    }
+  }
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
   SKINBAKE_GL_CHECK("setting up the renderer");
 }
 
@@ -140,7 +151,9 @@ Bounds Renderer::bounds(const Pose& pose) {
   return bounds;
 }
 
-Image Renderer::render(const Pose& pose, const Camera& camera) {
+void Renderer::submit(const Pose& pose, const Camera& camera) {
+  if (in_flight_ == kFramesInFlight)
+    throw std::logic_error("Renderer::submit with every readback in flight");
   skinner_.submit(pose);
   const GpuSkinner::Output skinned = skinner_.oldest_output();
   const int w = settings_.width, h = settings_.height;
@@ -222,26 +235,52 @@ Image Renderer::render(const Pose& pose, const Camera& camera) {
     glDrawBuffers(2, both);
   }
 
-  Image image;
-  image.width = w;
-  image.height = h;
-  std::vector<float> rgba(static_cast<size_t>(w) * h * 4), distance(static_cast<size_t>(w) * h);
+  // Start the readback into this slot's pixel buffers; retrieve() waits for it, so the next
+  // frame can be drawn meanwhile.
+  Readback& slot = readbacks_[next_readback_];
   glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_.id());
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, slot.color.id());
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, nullptr);
   glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, distance.data());
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, slot.distance.id());
+  glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, nullptr);
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  slot.done.insert();
+  glFlush();
   SKINBAKE_GL_CHECK("rendering a frame");
+  next_readback_ = (next_readback_ + 1) % kFramesInFlight;
+  ++in_flight_;
+}
+
+Image Renderer::retrieve() {
+  if (in_flight_ == 0) throw std::logic_error("Renderer::retrieve with nothing in flight");
+  Readback& slot = readbacks_[(next_readback_ + kFramesInFlight - in_flight_) % kFramesInFlight];
+  slot.done.wait();
+  const int w = settings_.width, h = settings_.height;
+  const size_t pixels = static_cast<size_t>(w) * h;
+  Image image;
+  image.width = w;
+  image.height = h;
+  image.rgba.resize(pixels * 4);
+  image.depth.resize(pixels);
   // GL rows run bottom to top; images top to bottom.
-  image.rgba.resize(rgba.size());
-  image.depth.resize(distance.size());
-  for (int y = 0; y < h; ++y) {
-    std::copy_n(&rgba[static_cast<size_t>(h - 1 - y) * w * 4], static_cast<size_t>(w) * 4,
-                &image.rgba[static_cast<size_t>(y) * w * 4]);
-    std::copy_n(&distance[static_cast<size_t>(h - 1 - y) * w], w,
-                &image.depth[static_cast<size_t>(y) * w]);
-  }
+  auto copy_rows = [&](GLuint buffer, size_t channels, float* out) {
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
+    const auto* data = static_cast<const float*>(glMapBufferRange(
+        GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(pixels * channels * 4), GL_MAP_READ_BIT));
+    if (!data) throw GlContextError("cannot map the pixel buffer for readback");
+    for (int y = 0; y < h; ++y)
+      std::copy_n(data + static_cast<size_t>(h - 1 - y) * w * channels,
+                  static_cast<size_t>(w) * channels, out + static_cast<size_t>(y) * w * channels);
+    glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
+  };
+  copy_rows(slot.color.id(), 4, image.rgba.data());
+  copy_rows(slot.distance.id(), 1, image.depth.data());
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
+  SKINBAKE_GL_CHECK("reading a frame back");
+  --in_flight_;
   return image;
 }
 

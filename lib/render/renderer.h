@@ -3,6 +3,7 @@
 // read back a linear float image. Needs a current GL context that outlives the renderer.
 #pragma once
 
+#include <array>
 #include <map>
 #include <vector>
 
@@ -33,9 +34,20 @@ class Renderer {
   // World-space bounds of every mesh at `pose` (from the GPU-skinned vertices).
   Bounds bounds(const Pose& pose);
 
-  // The image of the scene at `pose` seen by `camera`; depth holds eye-space distance (0 where
+  // Draws the scene at `pose` seen by `camera` and starts reading it back into a pixel buffer
+  // object; at most kFramesInFlight frames may be queued before retrieve().
+  void submit(const Pose& pose, const Camera& camera);
+  // Waits for the oldest queued frame and returns it; depth holds eye-space distance (0 where
   // nothing was drawn).
-  Image render(const Pose& pose, const Camera& camera);
+  Image retrieve();
+  int in_flight() const { return in_flight_; }
+  static constexpr int kFramesInFlight = 2;
+
+  // submit() then retrieve(): one frame, no overlap.
+  Image render(const Pose& pose, const Camera& camera) {
+    submit(pose, camera);
+    return retrieve();
+  }
 
   int samples() const { return samples_; }
 
@@ -57,6 +69,12 @@ class Renderer {
   gl::Renderbuffer msaa_color_, msaa_distance_, msaa_depth_, resolve_color_, resolve_distance_,
       resolve_depth_;
   int samples_ = 1;
+  struct Readback {
+    gl::Buffer color, distance;  // pixel buffer objects
+    gl::Fence done;
+  };
+  std::array<Readback, kFramesInFlight> readbacks_;
+  int next_readback_ = 0, in_flight_ = 0;
   std::vector<glm::vec3> scratch_positions_, scratch_normals_;
 };
 

@@ -240,6 +240,21 @@ TEST(CliRender, EverySharedAssetRendersFramed) {
   }
 }
 
+TEST(CliRender, PeakRssDoesNotGrowWithTheFrameCount) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "peak RSS is not meaningful under AddressSanitizer";
+#endif
+  test::TempDir dir;
+  const auto small = run_skinbake(
+      {"render", kTube, (dir / "a").string(), "--size", "64x64", "--frames", "0-9", "--quiet"});
+  const auto large = run_skinbake(
+      {"render", kTube, (dir / "b").string(), "--size", "64x64", "--frames", "0-299", "--quiet"});
+  ASSERT_EQ(small.exit_code, 0) << small.err;
+  ASSERT_EQ(large.exit_code, 0) << large.err;
+  EXPECT_LE(large.max_rss_kb, small.max_rss_kb * 1.10)
+      << small.max_rss_kb << " kB vs " << large.max_rss_kb << " kB";
+}
+
 TEST(CliRender, BadOptionsExitTwo) {
   test::TempDir dir;
   for (const std::vector<std::string>& bad : {std::vector<std::string>{"--size", "12"},

@@ -1,0 +1,69 @@
+#include "image/image_writer_pool.h"
+
+namespace skinbake {
+
+ImageWriterPool::ImageWriterPool(int threads, int max_queued)
+    : max_queued_(static_cast<size_t>(std::max(1, max_queued))) {
+  for (int t = 0; t < std::max(1, threads); ++t) threads_.emplace_back([this] { work(); });
+}
+
+ImageWriterPool::~ImageWriterPool() {
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  for (std::thread& t : threads_) t.join();
+}
+
+void ImageWriterPool::rethrow_locked(std::unique_lock<std::mutex>&) {
+  if (error_) {
+    std::exception_ptr error = error_;
+    error_ = nullptr;
+    std::rethrow_exception(error);
+  }
+}
+
+void ImageWriterPool::write(std::filesystem::path path, ImageFormat format, Image image,
+                            bool with_depth) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return queue_.size() < max_queued_ || error_; });
+  rethrow_locked(lock);
+  queue_.push_back(Job{std::move(path), format, std::move(image), with_depth});
+  changed_.notify_all();
+}
+
+void ImageWriterPool::finish() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [&] { return (queue_.empty() && busy_ == 0) || error_; });
+  rethrow_locked(lock);
+}
+
+void ImageWriterPool::work() {
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+      if (queue_.empty()) return;  // stopping, nothing left
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      ++busy_;
+    }
+    changed_.notify_all();
+    std::exception_ptr error;
+    try {
+      write_image(job.path, job.format, job.image, job.with_depth);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      --busy_;
+      if (error && !error_) error_ = error;
+    }
+    changed_.notify_all();
+  }
+}
+
+}  // namespace skinbake

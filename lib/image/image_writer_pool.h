@@ -1,0 +1,50 @@
+// Encodes and writes images on worker threads, so that PNG/EXR compression does not serialize the
+// GPU. The queue is bounded: write() blocks while `max_queued` images wait, keeping memory flat
+// with the frame count. The first error is rethrown by write() or finish().
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "image/image_io.h"
+
+namespace skinbake {
+
+class ImageWriterPool {
+ public:
+  ImageWriterPool(int threads, int max_queued);
+  ~ImageWriterPool();  // waits for the queue; errors after finish() are dropped
+  ImageWriterPool(const ImageWriterPool&) = delete;
+  ImageWriterPool& operator=(const ImageWriterPool&) = delete;
+
+  // Queues write_image(path, format, image, with_depth).
+  void write(std::filesystem::path path, ImageFormat format, Image image, bool with_depth);
+  // Waits until every queued image is written; rethrows the first error.
+  void finish();
+
+ private:
+  struct Job {
+    std::filesystem::path path;
+    ImageFormat format;
+    Image image;
+    bool with_depth;
+  };
+  void work();
+  void rethrow_locked(std::unique_lock<std::mutex>& lock);
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Job> queue_;
+  int busy_ = 0;
+  size_t max_queued_;
+  bool stopping_ = false;
+  std::exception_ptr error_;
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace skinbake
