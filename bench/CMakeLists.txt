@@ -3,3 +3,7 @@ find_package(benchmark REQUIRED)
 add_executable(bake_bench bake_bench.cpp)
 target_compile_definitions(bake_bench PRIVATE SKINBAKE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets")
 target_link_libraries(bake_bench PRIVATE skinbake_lib benchmark::benchmark)
+
+add_executable(render_bench render_bench.cpp)
+target_compile_definitions(render_bench PRIVATE SKINBAKE_SHARED_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets")
+target_link_libraries(render_bench PRIVATE skinbake_lib benchmark::benchmark)

@@ -59,7 +59,9 @@ RunFunction add_render_command(CLI::App& app) {
   cmd->add_option("--format", o->format, "png, exr, tif or jpg")->capture_default_str();
   cmd->add_option("--pattern", o->pattern, "File name pattern, printf-style frame number")
       ->capture_default_str();
-  cmd->add_option("--camera", o->camera, "auto, front, back, left, right, top or three-quarter")
+  cmd->add_option(
+         "--camera", o->camera,
+         "auto, front, back, left, right, top, three-quarter, or a node name to look through")
       ->capture_default_str();
   cmd->add_option("--fov", o->fov, "Vertical field of view, degrees")->capture_default_str();
   cmd->add_option("--background", o->background, "R,G,B[,A] (sRGB, 0..1) or transparent")

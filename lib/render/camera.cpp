@@ -17,6 +17,12 @@ glm::dmat4 Camera::projection(double aspect) const {
   return glm::perspective(glm::radians(fov_y), aspect, near, far);
 }
 
+bool is_named_view(const std::string& name) {
+  for (const char* view : {"auto", "three-quarter", "front", "back", "left", "right", "top"})
+    if (name == view) return true;
+  return false;
+}
+
 Camera frame_bounds(const Bounds& bounds, const std::string& view, double fov_y, double aspect) {
   glm::dvec3 direction;  // from the target towards the camera
   glm::dvec3 up(0, 1, 0);

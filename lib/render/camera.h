@@ -28,4 +28,7 @@ struct Camera {
 // field of view of an image of `aspect` (width / height). Throws InputError for an unknown view.
 Camera frame_bounds(const Bounds& bounds, const std::string& view, double fov_y, double aspect);
 
+// Whether `name` is one of the views frame_bounds() knows.
+bool is_named_view(const std::string& name);
+
 }  // namespace skinbake

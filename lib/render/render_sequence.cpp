@@ -8,6 +8,7 @@
 #include <openssl/evp.h>
 
 #include "anim/frame_range.h"
+#include "anim/pose.h"
 #include "cache/atomic_file.h"
 #include "core/error.h"
 #include "core/version.h"
@@ -81,7 +82,30 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (!b.empty()) bounds.add(b.lo), bounds.add(b.hi);
   }
   const double aspect = static_cast<double>(settings.width) / settings.height;
-  report.camera = frame_bounds(bounds, options.camera, options.fov, aspect);
+  // A named view frames the bounds once; a node name follows that node (it may be animated),
+  // looking down its local -Z with its local +Y up, as glTF and COLLADA cameras do.
+  int camera_node = -1;
+  for (size_t n = 0; n < scene.nodes.size() && !is_named_view(options.camera); ++n)
+    if (scene.nodes[n].name == options.camera) camera_node = static_cast<int>(n);
+  if (!is_named_view(options.camera) && camera_node < 0)
+    throw InputError(
+        fmt::format("{}: --camera '{}' is neither a view (auto, front, back, left, right, top, "
+                    "three-quarter) nor a node of the asset",
+                    scene.source, options.camera));
+  report.camera = frame_bounds(bounds, is_named_view(options.camera) ? options.camera : "auto",
+                               options.fov, aspect);
+  auto camera_at = [&](int frame) {
+    if (camera_node < 0) return report.camera;
+    const glm::dmat4 world = global_matrices(scene, pose_at(frame))[camera_node];
+    Camera camera = report.camera;
+    camera.position = glm::dvec3(world[3]);
+    camera.target = camera.position - glm::normalize(glm::dvec3(world[2]));
+    camera.up = glm::normalize(glm::dvec3(world[1]));
+    const double reach = glm::length(bounds.center() - camera.position) + bounds.radius() * 1.5;
+    camera.near = std::max(reach * 1e-4, 1e-3);
+    camera.far = reach;
+    return camera;
+  };
 
   // Pipeline: frame k + 1 is drawn while frame k's pixels come back (pixel buffer objects), and
   // encoding runs on worker threads (bounded queue, so memory stays flat).
@@ -100,7 +124,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
     while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight)
-      renderer.submit(pose_at(todo[submitted++]), report.camera);
+      renderer.submit(pose_at(todo[submitted]), camera_at(todo[submitted])), ++submitted;
     const int frame = todo[done];
     writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
                   options.format, renderer.retrieve(), options.depth);
@@ -122,6 +146,8 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
                        {"format", image_extension(options.format)},
                        {"msaa", renderer.samples()}};
   const Camera& camera = report.camera;
+  manifest["camera_node"] =
+      camera_node >= 0 ? nlohmann::json(options.camera) : nlohmann::json(nullptr);
   manifest["camera"] = {{"position", {camera.position.x, camera.position.y, camera.position.z}},
                         {"target", {camera.target.x, camera.target.y, camera.target.z}},
                         {"up", {camera.up.x, camera.up.y, camera.up.z}},

@@ -23,9 +23,9 @@ struct RenderSequenceOptions {
   RenderSettings settings;
   ImageFormat format = ImageFormat::kPng;
   std::string pattern = "frame_%04d";  // printf-style %d / %0Nd for the frame number
-  std::string camera = "auto";
-  double fov = 40.0;    // vertical, degrees
-  bool depth = false;   // EXR: add a Z channel
+  std::string camera = "auto";         // a view (camera.h) or the name of a node to look through
+  double fov = 40.0;                   // vertical, degrees
+  bool depth = false;                  // EXR: add a Z channel
   bool resume = false;  // skip frames whose files exist (complete: they are renamed into place)
   GlOptions gl;
   nlohmann::json command_options;  // recorded verbatim in the manifest

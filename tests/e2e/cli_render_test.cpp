@@ -240,6 +240,27 @@ TEST(CliRender, EverySharedAssetRendersFramed) {
   }
 }
 
+TEST(CliRender, CameraNodeLooksThroughANodeOfTheAsset) {
+  // Looking through two joints of the tube (each down its local -Z from inside the tube) gives two
+  // different images, recorded in the manifest; an unknown name is exit code 2.
+  test::TempDir dir;
+  for (const char* camera : {"root", "spine_2"}) {
+    const auto r = run_skinbake({"render", kTube, (dir / camera).string(), "--size", "48x48",
+                                 "--frames", "0", "--camera", camera});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json manifest =
+        nlohmann::json::parse(test::read_file(dir / camera / "manifest.json"));
+    EXPECT_EQ(manifest["camera_node"], camera);
+  }
+  EXPECT_GT(mean_abs_difference(test::read_image(dir / "root/frame_0000.png"),
+                                test::read_image(dir / "spine_2/frame_0000.png")),
+            1e-4);
+  const auto r =
+      run_skinbake({"render", kTube, (dir / "x").string(), "--frames", "0", "--camera", "lens"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--camera 'lens' is neither a view"), std::string::npos) << r.err;
+}
+
 TEST(CliRender, PeakRssDoesNotGrowWithTheFrameCount) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "peak RSS is not meaningful under AddressSanitizer";
