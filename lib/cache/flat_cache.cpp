@@ -2,28 +2,46 @@
 
 #include <stdexcept>
 
+#include "cache/atomic_file.h"
 #include "cache/byte_order.h"
 
 namespace skinbake {
+namespace {
 
-FlatCacheWriter::FlatCacheWriter(const std::filesystem::path& path, const std::string& header,
-                                 int frame_count, bool big_endian)
-    : file_(path), frame_count_(frame_count), big_endian_(big_endian) {
-  file_.write(header);
-}
+class FlatCacheWriter : public CacheWriter {
+ public:
+  FlatCacheWriter(const std::filesystem::path& path, const std::string& header, int frame_count,
+                  bool big_endian)
+      : file_(path), frame_count_(frame_count), big_endian_(big_endian) {
+    file_.write(header);
+  }
+  void write_frame(int, double, std::span<const glm::vec3> points,
+                   std::span<const glm::vec3>) override {
+    buffer_.clear();
+    for (const glm::vec3& p : points)
+      for (int c = 0; c < 3; ++c) put_f32(buffer_, p[c], big_endian_);
+    file_.write(buffer_);
+    ++written_;
+  }
+  void finish() override {
+    if (written_ != frame_count_)
+      throw std::logic_error(file_.path().string() + ": frame count differs from its header");
+    file_.commit();
+  }
 
-void FlatCacheWriter::write_frame(std::span<const glm::vec3> points) {
-  buffer_.clear();
-  for (const glm::vec3& p : points)
-    for (int c = 0; c < 3; ++c) put_f32(buffer_, p[c], big_endian_);
-  file_.write(buffer_);
-  ++written_;
-}
+ private:
+  AtomicFile file_;
+  int frame_count_ = 0, written_ = 0;
+  bool big_endian_ = false;
+  std::string buffer_;
+};
 
-void FlatCacheWriter::finish() {
-  if (written_ != frame_count_)
-    throw std::logic_error(file_.path().string() + ": frame count differs from its header");
-  file_.commit();
+}  // namespace
+
+std::unique_ptr<CacheWriter> open_flat_cache_writer(const std::filesystem::path& path,
+                                                    const std::string& header, int frame_count,
+                                                    bool big_endian) {
+  return std::make_unique<FlatCacheWriter>(path, header, frame_count, big_endian);
 }
 
 }  // namespace skinbake

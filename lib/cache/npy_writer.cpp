@@ -1,8 +1,6 @@
 // NumPy .npy, format 1.0: "\x93NUMPY", version 1.0, uint16 header length, a Python dict literal
 // padded with spaces to a 64-byte boundary and ended by '\n'; then float32 little-endian data,
 // C order, shape (frames, points, 3). Normals, when asked, go to a second array beside it.
-#include <optional>
-
 #include <fmt/format.h>
 
 #include "cache/cache_writers.h"
@@ -26,25 +24,25 @@ std::string npy_header(int frames, size_t points) {
 class NpyWriter : public CacheWriter {
  public:
   NpyWriter(const std::filesystem::path& path, const CacheLayout& layout)
-      : positions_(path, npy_header(layout.frame_count, layout.vertices), layout.frame_count,
-                   false) {
+      : positions_(open_flat_cache_writer(path, npy_header(layout.frame_count, layout.vertices),
+                                          layout.frame_count, false)) {
     if (layout.normals)
-      normals_.emplace(path.parent_path() / (path.stem().string() + "_normals.npy"),
-                       npy_header(layout.frame_count, layout.vertices), layout.frame_count, false);
+      normals_ = open_flat_cache_writer(
+          path.parent_path() / (path.stem().string() + "_normals.npy"),
+          npy_header(layout.frame_count, layout.vertices), layout.frame_count, false);
   }
-  void write_frame(int, double, std::span<const glm::vec3> positions,
+  void write_frame(int frame, double time, std::span<const glm::vec3> positions,
                    std::span<const glm::vec3> normals) override {
-    positions_.write_frame(positions);
-    if (normals_) normals_->write_frame(normals);
+    positions_->write_frame(frame, time, positions, {});
+    if (normals_) normals_->write_frame(frame, time, normals, {});
   }
   void finish() override {
-    positions_.finish();
+    positions_->finish();
     if (normals_) normals_->finish();
   }
 
  private:
-  FlatCacheWriter positions_;
-  std::optional<FlatCacheWriter> normals_;
+  std::unique_ptr<CacheWriter> positions_, normals_;
 };
 
 }  // namespace

@@ -6,36 +6,16 @@
 #include "cache/flat_cache.h"
 
 namespace skinbake {
-namespace {
-
-class Pc2Writer : public CacheWriter {
- public:
-  Pc2Writer(const std::filesystem::path& path, const CacheLayout& layout)
-      : cache_(path, header(layout), layout.frame_count, /*big_endian=*/false) {}
-  void write_frame(int, double, std::span<const glm::vec3> positions,
-                   std::span<const glm::vec3>) override {
-    cache_.write_frame(positions);
-  }
-  void finish() override { cache_.finish(); }
-
- private:
-  static std::string header(const CacheLayout& layout) {
-    std::string header("POINTCACHE2\0", 12);
-    put_i32(header, 1, false);
-    put_i32(header, static_cast<std::int32_t>(layout.vertices), false);
-    put_f32(header, static_cast<float>(layout.first_frame), false);
-    put_f32(header, 1.0f, false);
-    put_i32(header, layout.frame_count, false);
-    return header;
-  }
-  FlatCacheWriter cache_;
-};
-
-}  // namespace
 
 std::unique_ptr<CacheWriter> open_pc2_writer(const std::filesystem::path& path,
                                              const CacheLayout& layout) {
-  return std::make_unique<Pc2Writer>(path, layout);
+  std::string header("POINTCACHE2\0", 12);
+  put_i32(header, 1, false);
+  put_i32(header, static_cast<std::int32_t>(layout.vertices), false);
+  put_f32(header, static_cast<float>(layout.first_frame), false);
+  put_f32(header, 1.0f, false);
+  put_i32(header, layout.frame_count, false);
+  return open_flat_cache_writer(path, header, layout.frame_count, /*big_endian=*/false);
 }
 
 }  // namespace skinbake

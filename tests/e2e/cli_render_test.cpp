@@ -204,15 +204,10 @@ TEST(CliRender, SilhouetteMatchesACpuProjectionOfTheCpuSkinnedMesh) {
 
 TEST(CliRender, EverySharedAssetRendersFramed) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  std::vector<std::string> files;
-  for (const auto& f : test::gltf_files_under(test::shared_assets() / "gltf"))
-    files.push_back(f.string());
-  for (const auto& e :
-       std::filesystem::recursive_directory_iterator(test::shared_assets() / "collada"))
-    if (e.path().extension() == ".dae" && e.path().filename() != "library_animation_clips.dae" &&
-        e.path().filename() != "skin_and_morph.dae")
-      files.push_back(e.path().string());
-  for (const std::string& file : files) {
+  const auto files = test::loadable_shared_assets();
+  ASSERT_GE(files.size(), 18u);
+  for (const auto& path : files) {
+    const std::string file = path.string();
     SCOPED_TRACE(file);
     test::TempDir dir;
     Diagnostics diagnostics;

@@ -8,6 +8,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "support/test_paths.h"
+
 namespace skinbake::test {
 
 nlohmann::json read_gltf_json(const std::filesystem::path& path) {
@@ -56,6 +58,24 @@ std::vector<std::filesystem::path> gltf_files_under(const std::filesystem::path&
     if (ext == ".gltf" || ext == ".glb") files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+bool assimp_cannot_read(const std::filesystem::path& file) {
+  return file.filename() == "library_animation_clips.dae" ||
+         file.filename() == "skin_and_morph.dae";
+}
+
+std::vector<std::filesystem::path> loadable_shared_assets() {
+  if (!have_shared_assets()) return {};
+  std::vector<std::filesystem::path> files = gltf_files_under(shared_assets() / "gltf");
+  std::vector<std::filesystem::path> dae;
+  for (const auto& entry :
+       std::filesystem::recursive_directory_iterator(shared_assets() / "collada"))
+    if (entry.path().extension() == ".dae" && !assimp_cannot_read(entry.path()))
+      dae.push_back(entry.path());
+  std::sort(dae.begin(), dae.end());
+  files.insert(files.end(), dae.begin(), dae.end());
   return files;
 }
 

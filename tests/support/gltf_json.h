@@ -1,5 +1,5 @@
 // Reads a .gltf/.glb's JSON directly (no tinygltf), so tests can check importer results against
-// counts taken independently from the file.
+// counts taken independently from the file; and the lists of shared assets the tests walk.
 #pragma once
 
 #include <filesystem>
@@ -23,5 +23,12 @@ GltfCounts count_gltf(const nlohmann::json& gltf);
 
 // Every .gltf/.glb under `folder`, sorted.
 std::vector<std::filesystem::path> gltf_files_under(const std::filesystem::path& folder);
+
+// The shared COLLADA files Assimp 5.2 cannot read (SPEC.md): they must fail with a clear error.
+bool assimp_cannot_read(const std::filesystem::path& file);
+
+// Every shared asset skinbake can load: the glTF files, then the COLLADA files but the two
+// above; empty when ../shared/assets is absent.
+std::vector<std::filesystem::path> loadable_shared_assets();
 
 }  // namespace skinbake::test

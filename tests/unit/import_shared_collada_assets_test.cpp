@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "import/load_scene.h"
 #include "skin/cpu_skinner.h"
+#include "support/gltf_json.h"
 #include "support/temp_dir.h"
 #include "support/test_paths.h"
 
@@ -26,12 +27,6 @@ std::vector<std::filesystem::path> dae_files() {
     if (entry.path().extension() == ".dae") files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
-}
-
-bool assimp_cannot_read(const std::filesystem::path& file) {
-  // SPEC.md: Assimp 5.2 reads neither of these.
-  return file.filename() == "library_animation_clips.dae" ||
-         file.filename() == "skin_and_morph.dae";
 }
 
 // Read from the file's text, independently of Assimp: the skin's joint names and its
@@ -65,7 +60,7 @@ TEST(SharedColladaAssets, AllLoadOrFailClearly) {
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
     Diagnostics diagnostics;
-    if (assimp_cannot_read(file)) {
+    if (test::assimp_cannot_read(file)) {
       try {
         load_scene(file.string(), diagnostics);
         ADD_FAILURE() << "expected an InputError";
@@ -127,7 +122,7 @@ TEST(SharedColladaAssets, RestAndFirstFrameAgainstTheStoredMesh) {
                                               "simpleBone.dae"};
   const std::set<std::string> first_frame_at_bind = {"RiggedSimple.dae"};
   for (const auto& file : dae_files()) {
-    if (assimp_cannot_read(file)) continue;
+    if (test::assimp_cannot_read(file)) continue;
     SCOPED_TRACE(file.string());
     Diagnostics diagnostics;
     const Scene scene = load_scene(file.string(), diagnostics);

@@ -21,15 +21,7 @@ namespace {
 std::vector<std::string> assets() {
   std::vector<std::string> files = {(test::source_dir() / "examples/tube/tube.gltf").string(),
                                     test::collada_rig().string()};
-  if (test::have_shared_assets()) {
-    for (const auto& f : test::gltf_files_under(test::shared_assets() / "gltf"))
-      files.push_back(f.string());
-    for (const auto& e :
-         std::filesystem::recursive_directory_iterator(test::shared_assets() / "collada"))
-      if (e.path().extension() == ".dae" && e.path().filename() != "library_animation_clips.dae" &&
-          e.path().filename() != "skin_and_morph.dae")
-        files.push_back(e.path().string());
-  }
+  for (const auto& f : test::loadable_shared_assets()) files.push_back(f.string());
   return files;
 }
 
