@@ -145,11 +145,28 @@ TEST(CliRender, ResumeSkipsCompleteFrames) {
   EXPECT_TRUE(std::filesystem::exists(dir / "frame_0003.png"));
 }
 
-TEST(CliRender, SilhouetteMatchesACpuProjectionOfTheCpuSkinnedMesh) {
+// Frame 0 of the example and of two shared rigs (glTF and COLLADA), rendered without MSAA, against
+// the CPU-skinned triangles projected with the manifest's camera and filled at pixel centres.
+class CliRenderProjection : public testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Assets, CliRenderProjection,
+                         testing::Values("examples/tube/tube.gltf",
+                                         "shared:gltf/CesiumMan/CesiumMan.gltf",
+                                         "shared:collada/stormtrooper/stormtrooper.dae"),
+                         [](const auto& info) { return std::to_string(info.index); });
+
+TEST_P(CliRenderProjection, SilhouetteMatchesACpuProjectionOfTheCpuSkinnedMesh) {
+  std::string asset = GetParam();
+  if (asset.rfind("shared:", 0) == 0) {
+    SKIP_WITHOUT_SHARED_ASSETS();
+    asset = (test::shared_assets() / asset.substr(7)).string();
+  } else {
+    asset = (test::source_dir() / asset).string();
+  }
   test::TempDir dir;
   constexpr int kSize = 256;
   const auto r = run_skinbake(
-      {"render", kTube, dir.path().string(), "--size", "256x256", "--frames", "0", "--msaa", "1"});
+      {"render", asset, dir.path().string(), "--size", "256x256", "--frames", "0", "--msaa", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json camera =
       nlohmann::json::parse(test::read_file(dir / "manifest.json"))["camera"];
@@ -162,7 +179,7 @@ TEST(CliRender, SilhouetteMatchesACpuProjectionOfTheCpuSkinnedMesh) {
       glm::perspective(glm::radians(camera["fov_y"].get<double>()), 1.0, 0.01, 1000.0);
 
   Diagnostics diagnostics;
-  const Scene scene = load_scene(kTube, diagnostics);
+  const Scene scene = load_scene(asset, diagnostics);
   const auto posed = cpu_pose_meshes(scene, sample_clip(scene, scene.clips[0], 0.0));
   std::vector<bool> expected(kSize * kSize, false);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
@@ -254,6 +271,21 @@ TEST(CliRender, CameraNodeLooksThroughANodeOfTheAsset) {
       run_skinbake({"render", kTube, (dir / "x").string(), "--frames", "0", "--camera", "lens"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--camera 'lens' is neither a view"), std::string::npos) << r.err;
+}
+
+TEST(CliRender, TiffAndJpegToo) {
+  test::TempDir dir;
+  for (const char* format : {"tif", "jpg"}) {
+    const auto r = run_skinbake({"render", kTube, (dir / format).string(), "--size", "40x30",
+                                 "--frames", "2", "--format", format});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const test::ReadImage image =
+        test::read_image(dir / format / (std::string("frame_0002.") + format));
+    EXPECT_EQ(image.width, 40);
+    EXPECT_EQ(image.height, 30);
+    EXPECT_EQ(image.channels, std::string(format) == "jpg" ? 3 : 4);
+    EXPECT_NEAR(image.at(0, 0, 0), kGrey, 2.0f / 255);  // JPEG is lossy, but flat grey survives
+  }
 }
 
 TEST(CliRender, PeakRssDoesNotGrowWithTheFrameCount) {
