@@ -489,6 +489,19 @@ Scene import_assimp(const std::string& path, Diagnostics& diagnostics) {
   state.import_nodes();
   state.import_meshes();
   state.import_clips();
+  // Assimp cameras sit at their node's origin looking down -Z with +Y up (the defaults COLLADA
+  // and FBX exporters produce); a camera with another look-at is not supported. Assimp documents
+  // mHorizontalFOV as half the angle, but its COLLADA importer stores COLLADA's full xfov there
+  // (simpleBone.dae: xfov 49.13 degrees -> 0.8576 rad), so it is read as the full angle.
+  for (unsigned c = 0; c < ai->mNumCameras; ++c) {
+    const aiCamera& camera = *ai->mCameras[c];
+    auto node = state.node_by_name.find(camera.mName.C_Str());
+    if (node == state.node_by_name.end()) continue;
+    const double aspect = camera.mAspect > 0 ? camera.mAspect : 1.0;
+    const double yfov =
+        2.0 * std::atan(std::tan(camera.mHorizontalFOV / 2.0) / aspect) * 180.0 / M_PI;
+    state.scene.cameras.push_back(SceneCamera{node->second, static_cast<float>(yfov)});
+  }
   if (collada) state.use_file_matrices(collada->matrix_tracks);
   validate_scene(state.scene);
   return std::move(state.scene);

@@ -166,6 +166,13 @@ void Importer::import_nodes() {
       for (int r = 0; r < 4; ++r)
         if (!std::isfinite(rest[c][r]))
           error(fmt::format("node {} ('{}') has a non-finite transform", gltf_index, node.name));
+    if (src.camera >= 0 && src.camera < static_cast<int>(model.cameras.size())) {
+      const tinygltf::Camera& camera = model.cameras[src.camera];
+      const float yfov = camera.type == "perspective"
+                             ? static_cast<float>(camera.perspective.yfov * 180.0 / M_PI)
+                             : 0.0f;
+      scene.cameras.push_back(SceneCamera{index, yfov});
+    }
     scene.nodes.push_back(std::move(node));
     if (parent >= 0) scene.nodes[parent].children.push_back(index);
     for (int child : src.children) visit(child, index);

@@ -92,12 +92,17 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
         fmt::format("{}: --camera '{}' is neither a view (auto, front, back, left, right, top, "
                     "three-quarter) nor a node of the asset",
                     scene.source, options.camera));
-  report.camera = frame_bounds(bounds, is_named_view(options.camera) ? options.camera : "auto",
-                               options.fov, aspect);
+  // A camera of the asset on that node brings its field of view.
+  double fov = options.fov;
+  for (const SceneCamera& c : scene.cameras)
+    if (c.node == camera_node && c.yfov_degrees > 0) fov = c.yfov_degrees;
+  report.camera =
+      frame_bounds(bounds, is_named_view(options.camera) ? options.camera : "auto", fov, aspect);
+  const Camera framing = report.camera;  // the node camera starts from it (field of view)
   auto camera_at = [&](int frame) {
     if (camera_node < 0) return report.camera;
     const glm::dmat4 world = global_matrices(scene, pose_at(frame))[camera_node];
-    Camera camera = report.camera;
+    Camera camera = framing;
     camera.position = glm::dvec3(world[3]);
     camera.target = camera.position - glm::normalize(glm::dvec3(world[2]));
     camera.up = glm::normalize(glm::dvec3(world[1]));
@@ -106,6 +111,8 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     camera.far = reach;
     return camera;
   };
+
+  if (camera_node >= 0) report.camera = camera_at(range.first);  // what the manifest records
 
   // Pipeline: frame k + 1 is drawn while frame k's pixels come back (pixel buffer objects), and
   // encoding runs on worker threads (bounded queue, so memory stays flat).

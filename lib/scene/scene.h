@@ -124,6 +124,12 @@ struct ImportReport {
   double matrix_tracks_assimp_error = 0.0;
 };
 
+// A camera of the asset, attached to a node that looks down its local -Z with +Y up.
+struct SceneCamera {
+  int node = -1;
+  float yfov_degrees = 0.0f;  // vertical field of view; 0 when not perspective or unknown
+};
+
 struct Scene {
   std::string source;  // the asset's path, as given
   std::vector<Node> nodes;
@@ -131,6 +137,7 @@ struct Scene {
   std::vector<Mesh> meshes;  // in the documented cache order (SPEC.md "Vertex order of caches")
   std::vector<Clip> clips;
   std::vector<TextureImage> images;
+  std::vector<SceneCamera> cameras;
   ImportReport report;
 };
 

@@ -288,6 +288,28 @@ TEST(CliRender, TiffAndJpegToo) {
   }
 }
 
+TEST(CliRender, CameraNodeOfTheAssetBringsItsFieldOfView) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  // simpleBone.dae has a camera: xfov 49.13434 degrees, aspect 1.777778, so the vertical field of
+  // view is 2 atan(tan(49.13434 / 2) / 1.777778) = 28.84 degrees; the node's matrix places it.
+  test::TempDir dir;
+  const auto r =
+      run_skinbake({"render", (test::shared_assets() / "collada/assimp/simpleBone.dae").string(),
+                    dir.path().string(), "--size", "64x36", "--camera", "Camera"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json camera =
+      nlohmann::json::parse(test::read_file(dir / "manifest.json"))["camera"];
+  const double expected =
+      2 * std::atan(std::tan(glm::radians(49.13434 / 2)) / 1.777778) * 180 / M_PI;
+  EXPECT_NEAR(camera["fov_y"].get<double>(), expected, 1e-3);
+  // The camera sits at the node's translation, converted from Z-up: (7.48, 6.51, 5.34) ->
+  // (7.48, 5.34, 6.51).
+  EXPECT_NEAR(camera["position"][0].get<double>(), 7.481132, 1e-4);
+  EXPECT_NEAR(camera["position"][1].get<double>(), 5.343665, 1e-4);
+  EXPECT_NEAR(camera["position"][2].get<double>(), 6.50764, 1e-4);
+  expect_framed(test::read_image(dir / "frame_0000.png"), 0, "simpleBone through its camera");
+}
+
 TEST(CliRender, PeakRssDoesNotGrowWithTheFrameCount) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "peak RSS is not meaningful under AddressSanitizer";
