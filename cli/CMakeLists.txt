@@ -4,6 +4,8 @@ add_executable(skinbake
   info_command.cpp
   bake_command.cpp
   render_command.cpp
+  render_options.cpp
+  weights_command.cpp
   frame_options.cpp
 )
 target_link_libraries(skinbake PRIVATE skinbake_lib CLI11::CLI11)

@@ -22,4 +22,8 @@ RunFunction add_bake_command(CLI::App& app);
 //  [--fov] [--background] [--msaa] [--shading] [--depth] [--resume] [--gl] [--device] [--quiet]`
 RunFunction add_render_command(CLI::App& app);
 
+// `skinbake weights ASSET OUTDIR --joint INDEX|NAME [--skin N] [--mode joint|dominant|count|sum]
+//  [--animate] [--legend]` plus the render options.
+RunFunction add_weights_command(CLI::App& app);
+
 }  // namespace skinbake::cli

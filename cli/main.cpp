@@ -14,9 +14,9 @@ int main(int argc, char** argv) {
   CLI::App app{"skinbake: headless batch baker for skinned, animated assets (glTF, COLLADA, FBX)"};
   app.set_version_flag("--version", skinbake::kVersion);
   app.require_subcommand(1);
-  std::vector<skinbake::cli::RunFunction> commands = {skinbake::cli::add_info_command(app),
-                                                      skinbake::cli::add_bake_command(app),
-                                                      skinbake::cli::add_render_command(app)};
+  std::vector<skinbake::cli::RunFunction> commands = {
+      skinbake::cli::add_info_command(app), skinbake::cli::add_bake_command(app),
+      skinbake::cli::add_render_command(app), skinbake::cli::add_weights_command(app)};
 
   try {
     app.parse(argc, argv);

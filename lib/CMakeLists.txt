@@ -49,6 +49,7 @@ add_library(skinbake_lib STATIC
   image/image_writer_pool.cpp
   render/camera.cpp
   render/renderer.cpp
+  render/weight_colors.cpp
   render/render_sequence.cpp
   bake/bake.cpp
   cache/atomic_file.cpp

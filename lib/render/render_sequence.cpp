@@ -53,7 +53,9 @@ std::string sha256_of_file(const std::filesystem::path& path) {
 RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOptions& options,
                                      Diagnostics& diagnostics,
                                      const std::function<void(int, int)>& progress) {
-  const FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
+  FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
+  if (options.rest_pose)
+    selection = FrameSelection{std::nullopt, frame_range(0.0, options.fps, "0")};
   const FrameRange& range = selection.range;
   const RenderSettings& settings = options.settings;
   if (settings.width < 1 || settings.height < 1 || settings.width > 16384 ||
@@ -74,6 +76,12 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   const std::unique_ptr<GlContext> context = create_gl_context(options.gl);
   report.gl = context->info();
   Renderer renderer(scene, settings, diagnostics);
+  std::unique_ptr<Renderer> second;
+  if (!options.second_pass_colors.empty()) {
+    RenderSettings second_settings = settings;
+    second_settings.vertex_colors = options.second_pass_colors;
+    second = std::make_unique<Renderer>(scene, second_settings, diagnostics);
+  }
 
   // One camera for the whole sequence: the union of the skinned bounds over every frame.
   Bounds bounds;
@@ -121,6 +129,9 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   for (int frame = range.first; frame <= range.last; ++frame) {
     const std::string name = frame_file_name(options.pattern, frame, options.format);
     frames.push_back({{"frame", frame}, {"time", range.time(frame)}, {"file", name}});
+    if (second)
+      frames.back()["second_pass_file"] =
+          frame_file_name(options.second_pattern, frame, options.format);
     if (options.resume && std::filesystem::exists(options.output_dir / name))
       ++report.skipped;
     else
@@ -130,11 +141,25 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   ImageWriterPool writers(threads, 2 * threads);
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
-    while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight)
-      renderer.submit(pose_at(todo[submitted]), camera_at(todo[submitted])), ++submitted;
+    while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight) {
+      const Pose pose = pose_at(todo[submitted]);
+      const Camera camera = camera_at(todo[submitted]);
+      renderer.submit(pose, camera);
+      if (second) second->submit(pose, camera);  // the same pose and camera
+      ++submitted;
+    }
     const int frame = todo[done];
+    Image image = renderer.retrieve();
+    if (options.overlay) options.overlay(image);
     writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
-                  options.format, renderer.retrieve(), options.depth);
+                  options.format, std::move(image), options.depth);
+    if (second) {
+      Image pass = second->retrieve();
+      if (options.second_overlay) options.second_overlay(pass);
+      writers.write(
+          options.output_dir / frame_file_name(options.second_pattern, frame, options.format),
+          options.format, std::move(pass), options.depth);
+    }
     ++report.rendered;
     if (progress) progress(report.skipped + report.rendered, range.count());
   }

@@ -28,6 +28,13 @@ struct RenderSequenceOptions {
   bool depth = false;                  // EXR: add a Z channel
   bool resume = false;  // skip frames whose files exist (complete: they are renamed into place)
   GlOptions gl;
+  bool rest_pose = false;  // one frame (0) of the rest pose instead of the clip's frames
+  std::function<void(Image&)> overlay;  // applied to every image before it is written
+  // A second pass (render --weights-pass): when set, every frame is also drawn with these
+  // per-vertex colours (RenderSettings::vertex_colors) and written with `second_pattern`.
+  std::vector<std::vector<glm::vec4>> second_pass_colors;
+  std::string second_pattern = "weights_%04d";
+  std::function<void(Image&)> second_overlay;
   nlohmann::json command_options;  // recorded verbatim in the manifest
 };
 

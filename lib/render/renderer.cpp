@@ -90,9 +90,17 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     glBindVertexArray(vao_.id());  // element buffer bindings live in a VAO
     draw.indices = upload(GL_ELEMENT_ARRAY_BUFFER, mesh.indices.data(), mesh.indices.size() * 4);
     if (!mesh.uv0.empty()) draw.uvs = upload(GL_ARRAY_BUFFER, mesh.uv0.data(), mesh.uv0.size() * 8);
-    if (!mesh.colors.empty())
+    const bool override_colors = !settings.vertex_colors.empty();
+    if (override_colors) {
+      const std::vector<glm::vec4>& colors = settings.vertex_colors.at(m);
+      if (colors.size() != mesh.positions.size())
+        throw std::logic_error("vertex colour override of the wrong size");
+      draw.colors = upload(GL_ARRAY_BUFFER, colors.data(), colors.size() * 16);
+      draw.factor = glm::vec4(1.0f);
+    } else if (!mesh.colors.empty()) {
       draw.colors = upload(GL_ARRAY_BUFFER, mesh.colors.data(), mesh.colors.size() * 16);
-    const int image = mesh.material.base_color_texture;
+    }
+    const int image = override_colors ? -1 : mesh.material.base_color_texture;
     if (image >= 0 && image < static_cast<int>(scene.images.size()) && !mesh.uv0.empty()) {
       if (!textures_.count(image) && !scene.images[image].encoded.empty()) {
         try {

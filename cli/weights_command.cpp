@@ -1,0 +1,59 @@
+#include <memory>
+
+#include "cache/atomic_file.h"
+#include "commands.h"
+#include "core/error.h"
+#include "import/load_scene.h"
+#include "render/weight_colors.h"
+#include "render_options.h"
+
+namespace skinbake::cli {
+
+RunFunction add_weights_command(CLI::App& app) {
+  struct Options {
+    RenderCliOptions render;
+    std::string joint, mode = "joint";
+    int skin = 0;
+    bool animate = false, legend = false;
+  };
+  auto o = std::make_shared<Options>();
+  o->render.pattern = "weights_%04d";
+  CLI::App* cmd =
+      app.add_subcommand("weights", "Render which vertices a joint moves, and how much");
+  add_render_options(*cmd, o->render);
+  cmd->add_option("--joint", o->joint, "Joint index (as `info` prints it) or name")->required();
+  cmd->add_option("--skin", o->skin, "Skin index")->capture_default_str();
+  cmd->add_option("--mode", o->mode,
+                  "joint (its total weight), dominant, count (influences) or sum (weights != 1)")
+      ->capture_default_str();
+  cmd->add_flag("--animate", o->animate,
+                "Render every frame of the clip (default: one image of the rest pose)");
+  cmd->add_flag("--legend", o->legend, "Draw the colour bar (or swatches) into the image corner");
+
+  return [cmd, o]() -> int {
+    if (!cmd->parsed()) return -1;
+    RenderSequenceOptions options = to_sequence_options(o->render);
+    const WeightMode mode = parse_weight_mode(o->mode);
+    Diagnostics diagnostics;
+    const Scene scene = load_scene(o->render.asset, diagnostics);
+    if (scene.skins.empty()) throw InputError(scene.source + ": has no skin to show weights of");
+    const int joint = find_joint(scene, o->skin, o->joint);
+    const auto colors = std::make_shared<WeightColors>(weight_colors(scene, o->skin, joint, mode));
+    options.settings.vertex_colors = colors->per_mesh;
+    options.rest_pose = !o->animate;
+    if (o->legend)
+      options.overlay = [colors, mode](Image& image) { draw_weight_legend(image, mode, *colors); };
+    options.command_options["joint"] = o->joint;
+    options.command_options["skin"] = o->skin;
+    options.command_options["mode"] = o->mode;
+    options.command_options["animate"] = o->animate;
+    options.command_options["legend"] = o->legend;
+    const int code = run_render(scene, o->render, options, diagnostics);
+    AtomicFile legend(std::filesystem::path(o->render.output) / "weights_legend.json");
+    legend.write(colors->legend.dump(2) + "\n");
+    legend.commit();
+    return code;
+  };
+}
+
+}  // namespace skinbake::cli

@@ -1,0 +1,207 @@
+// `skinbake weights` through the real binary, on a hand-built rig whose weights are known: four
+// separate triangles facing the camera, each with one set of weights on all three corners.
+#include <cmath>
+#include <set>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
+#include "gltf_builder.h"
+#include "import/load_scene.h"
+#include "render/weight_colors.h"
+#include "support/gltf_json.h"
+#include "support/image_read.h"
+#include "support/run_command.h"
+#include "support/temp_dir.h"
+#include "support/test_paths.h"
+
+namespace skinbake {
+namespace {
+
+using test::run_skinbake;
+
+// Triangle centres (x) and their weights. A: all on joint 0. B: half on joint 1, in slot 2.
+// C: all on joint 1, in slot 3. D: weights summing to 0.3 (unnormalized) on joint 0.
+const float kCentres[4] = {-3.0f, -1.0f, 1.0f, 3.0f};
+
+std::string write_rig(const std::filesystem::path& path) {
+  authoring::GltfBuilder b;
+  const int root = b.add_node("root");
+  const int child = b.add_node("child", root);
+  tinygltf::Skin skin;
+  skin.joints = {root, child};
+  b.model.skins.push_back(skin);
+  std::vector<glm::vec3> positions;
+  std::vector<glm::u8vec4> joints;
+  std::vector<glm::vec4> weights;
+  const glm::u8vec4 triangle_joints[4] = {{0, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}, {0, 0, 0, 0}};
+  const glm::vec4 triangle_weights[4] = {
+      {1, 0, 0, 0}, {0.5f, 0, 0.5f, 0}, {0, 0, 0, 1}, {0.3f, 0, 0, 0}};
+  for (int t = 0; t < 4; ++t) {
+    for (const glm::vec2& corner :
+         {glm::vec2(-0.8f, -0.8f), glm::vec2(0.8f, -0.8f), glm::vec2(0.0f, 0.8f)}) {
+      positions.emplace_back(kCentres[t] + corner.x, corner.y, 0.0f);
+      joints.push_back(triangle_joints[t]);
+      weights.push_back(triangle_weights[t]);
+    }
+  }
+  tinygltf::Primitive prim;
+  prim.attributes["POSITION"] = b.add_vec3(positions, true);
+  prim.attributes["JOINTS_0"] = b.add_joints_u8(joints);
+  prim.attributes["WEIGHTS_0"] = b.add_vec4(weights);
+  prim.indices = b.add_indices({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(prim);
+  b.model.meshes.push_back(mesh);
+  const int node = b.add_node("triangles");
+  b.model.nodes[node].mesh = 0;
+  b.model.nodes[node].skin = 0;
+  b.write(path.string());
+  return path.string();
+}
+
+// The sRGB colour of the image at the projection of world point p (manifest camera, square image).
+glm::vec3 colour_at(const std::filesystem::path& dir, const std::string& file, glm::dvec3 p) {
+  const nlohmann::json camera =
+      nlohmann::json::parse(test::read_file(dir / "manifest.json"))["camera"];
+  auto vec = [](const nlohmann::json& j) {
+    return glm::dvec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  };
+  const test::ReadImage image = test::read_image(dir / file);
+  const glm::dmat4 view =
+      glm::lookAt(vec(camera["position"]), vec(camera["target"]), vec(camera["up"]));
+  const glm::dmat4 projection = glm::perspective(glm::radians(camera["fov_y"].get<double>()),
+                                                 double(image.width) / image.height, 0.01, 1000.0);
+  const glm::dvec4 clip = projection * view * glm::dvec4(p, 1.0);
+  const int x = static_cast<int>((clip.x / clip.w * 0.5 + 0.5) * image.width);
+  const int y = static_cast<int>((0.5 - clip.y / clip.w * 0.5) * image.height);
+  return {image.at(x, y, 0), image.at(x, y, 1), image.at(x, y, 2)};
+}
+
+void expect_colour(glm::vec3 actual, glm::vec3 expected, const std::string& what) {
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(actual[c], expected[c], 3.0f / 255) << what << " channel " << c;
+}
+
+std::vector<std::string> args(const std::string& asset, const std::filesystem::path& out,
+                              std::vector<std::string> extra) {
+  std::vector<std::string> a = {"weights", asset,      out.string(), "--size",
+                                "192x192", "--camera", "front",      "--shading",
+                                "unlit",   "--msaa",   "1",          "--quiet"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+TEST(CliWeights, JointModeShowsTheTotalWeightThroughTheColourMap) {
+  test::TempDir dir;
+  const std::string rig = write_rig(dir / "rig.gltf");
+  auto r = run_skinbake(args(rig, dir / "by_index", {"--joint", "1"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const float expected[4] = {0.0f, 0.5f, 1.0f, 0.0f};  // B's weight sits in slot 2, C's in slot 3
+  for (int t = 0; t < 4; ++t)
+    expect_colour(colour_at(dir / "by_index", "weights_0000.png", {kCentres[t], -0.27, 0}),
+                  turbo_srgb(expected[t]), fmt::format("triangle {}", t));
+  r = run_skinbake(args(rig, dir / "by_name", {"--joint", "child"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(test::read_file(dir / "by_index/weights_0000.png") ==
+              test::read_file(dir / "by_name/weights_0000.png"));
+  const nlohmann::json legend =
+      nlohmann::json::parse(test::read_file(dir / "by_name/weights_legend.json"));
+  EXPECT_EQ(legend["joint"]["name"], "child");
+}
+
+TEST(CliWeights, DominantAndSumModes) {
+  test::TempDir dir;
+  const std::string rig = write_rig(dir / "rig.gltf");
+  auto r = run_skinbake(args(rig, dir / "dominant", {"--joint", "0", "--mode", "dominant"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::set<std::string> colours;
+  for (int t = 0; t < 4; ++t) {
+    const glm::vec3 c = colour_at(dir / "dominant", "weights_0000.png", {kCentres[t], -0.27, 0});
+    colours.insert(fmt::format("{:.2f} {:.2f} {:.2f}", c.r, c.g, c.b));
+  }
+  EXPECT_EQ(colours.size(),
+            2u);  // joint 0 dominates A, B (a tie keeps the first slot) and D; joint 1 dominates C
+  const nlohmann::json legend =
+      nlohmann::json::parse(test::read_file(dir / "dominant/weights_legend.json"));
+  EXPECT_EQ(legend["joints"].size(), 2u);
+  expect_colour(colour_at(dir / "dominant", "weights_0000.png", {kCentres[2], -0.27, 0}),
+                categorical_srgb(1), "C");
+
+  r = run_skinbake(args(rig, dir / "sum", {"--joint", "0", "--mode", "sum"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int t = 0; t < 4; ++t)
+    expect_colour(colour_at(dir / "sum", "weights_0000.png", {kCentres[t], -0.27, 0}),
+                  t == 3 ? glm::vec3(1, 0, 1) : glm::vec3(0.6f), fmt::format("triangle {}", t));
+}
+
+TEST(CliWeights, UnknownJointListsTheValidOnes) {
+  test::TempDir dir;
+  const std::string rig = write_rig(dir / "rig.gltf");
+  const auto r = run_skinbake(args(rig, dir / "x", {"--joint", "elbow"}));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no joint 'elbow' in skin 0 (joints: 0 root, 1 child)"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(run_skinbake(args(rig, dir / "y", {"--joint", "7"})).exit_code, 2);
+  EXPECT_EQ(run_skinbake(args(rig, dir / "z", {"--joint", "0", "--skin", "3"})).exit_code, 2);
+  EXPECT_EQ(run_skinbake(args(rig, dir / "w", {"--joint", "0", "--mode", "heat"})).exit_code, 2);
+}
+
+TEST(CliWeights, AnimateAndLegend) {
+  test::TempDir dir;
+  const std::string tube = (test::source_dir() / "examples/tube/tube.gltf").string();
+  const auto r =
+      run_skinbake({"weights", tube, dir.path().string(), "--joint", "spine_2", "--animate",
+                    "--frames", "0-5", "--legend", "--size", "64x64", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int f = 0; f <= 5; ++f)
+    EXPECT_TRUE(std::filesystem::exists(dir / fmt::format("weights_{:04d}.png", f)));
+  // The colour bar's top (weight 1) sits in the bottom-right corner: red.
+  const test::ReadImage image = test::read_image(dir / "weights_0000.png");
+  const int margin = 2, bar_h = 64 * 2 / 5;
+  const int x = 64 - margin - 2, y = 64 - margin - 1 - (bar_h - 1);
+  expect_colour({image.at(x, y, 0), image.at(x, y, 1), image.at(x, y, 2)}, turbo_srgb(1.0f),
+                "legend top");
+}
+
+TEST(CliWeights, RenderWeightsPassMatchesTheWeightsCommand) {
+  test::TempDir dir;
+  const std::string rig = write_rig(dir / "rig.gltf");
+  auto r = run_skinbake({"render", rig, (dir / "render").string(), "--size", "96x96", "--camera",
+                         "front", "--shading", "unlit", "--weights-pass", "--joint", "child",
+                         "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "render/frame_0000.png"));
+  r = run_skinbake({"weights", rig, (dir / "weights").string(), "--size", "96x96", "--camera",
+                    "front", "--shading", "unlit", "--joint", "child", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The rig has no clip: both draw the rest pose with the same camera and colours.
+  EXPECT_TRUE(test::read_file(dir / "render/weights_0000.png") ==
+              test::read_file(dir / "weights/weights_0000.png"));
+  EXPECT_EQ(run_skinbake({"render", rig, (dir / "x").string(), "--weights-pass"}).exit_code,
+            2);  // no --joint
+}
+
+TEST(CliWeights, EverySkinnedSharedAssetRendersJointZero) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  for (const auto& file : test::loadable_shared_assets()) {
+    SCOPED_TRACE(file.string());
+    Diagnostics diagnostics;
+    const bool skinned = !load_scene(file.string(), diagnostics).skins.empty();
+    test::TempDir dir;
+    const auto r = run_skinbake({"weights", file.string(), dir.path().string(), "--joint", "0",
+                                 "--size", "48x48", "--quiet"});
+    if (skinned) {
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_TRUE(std::filesystem::exists(dir / "weights_0000.png"));
+    } else {
+      EXPECT_EQ(r.exit_code, 2);  // no skin: a clear error
+      EXPECT_NE(r.err.find("has no skin"), std::string::npos) << r.err;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace skinbake
