@@ -6,6 +6,7 @@ add_executable(skinbake
   render_command.cpp
   render_options.cpp
   weights_command.cpp
+  diff_command.cpp
   frame_options.cpp
 )
 target_link_libraries(skinbake PRIVATE skinbake_lib CLI11::CLI11)

@@ -16,6 +16,7 @@ RunFunction add_bake_command(CLI::App& app) {
     FrameOptions frames;
     int device = -1;
     bool normals = false, include_rigid = false, verbose = false, quiet = false;
+    CheckOptions check;
   };
   auto options = std::make_shared<Options>();
   CLI::App* cmd =
@@ -41,6 +42,7 @@ RunFunction add_bake_command(CLI::App& app) {
   cmd->add_option("--device", options->device, "EGL device index (default: the first GPU)");
   cmd->add_flag("--verbose", options->verbose, "Print the GL context and timings on stderr");
   cmd->add_flag("--quiet", options->quiet, "Print nothing but errors");
+  add_check_options(*cmd, options->check);
 
   return [cmd, options]() -> int {
     if (!cmd->parsed()) return -1;
@@ -62,7 +64,15 @@ RunFunction add_bake_command(CLI::App& app) {
     if (!options->quiet)
       for (const std::string& w : diagnostics.warnings)
         std::cerr << "skinbake: warning: " << w << "\n";
-    const BakeReport report = bake(scene, bake_options);
+    // With --check the cache is baked under its own name in a temporary folder and compared.
+    BakeReport report;
+    const int code = run_checked(options->check, options->output,
+                                 std::filesystem::path(options->output).filename().string(),
+                                 [&](const std::string& output) {
+                                   bake_options.output = output;
+                                   report = bake(scene, bake_options);
+                                 });
+    if (!options->check.expected.empty()) return code;
     if (options->verbose) {
       if (report.gl)
         std::cerr << fmt::format("skinbake: GL {} (device {}): {} | {}\n", report.gl->backend,

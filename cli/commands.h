@@ -7,6 +7,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "compare/diff.h"
+
 namespace skinbake::cli {
 
 using RunFunction = std::function<int()>;
@@ -25,5 +27,32 @@ RunFunction add_render_command(CLI::App& app);
 // `skinbake weights ASSET OUTDIR --joint INDEX|NAME [--skin N] [--mode joint|dominant|count|sum]
 //  [--animate] [--legend]` plus the render options.
 RunFunction add_weights_command(CLI::App& app);
+
+// `skinbake diff EXPECTED ACTUAL [--fail T] [--failpercent P] [--warn T] [--warnpercent P]
+//  [--hardfail T] [--cache-tol REL] [--diff-dir DIR] [--report FILE.json] [--junit FILE.xml]`
+RunFunction add_diff_command(CLI::App& app);
+
+// The comparison options, shared by `diff` and the commands' --check.
+struct DiffCliOptions {
+  DiffOptions options;
+  std::string diff_dir, report, junit;
+};
+void add_diff_options(CLI::App& cmd, DiffCliOptions& options);
+// Writes the reports asked for, prints the summary, returns the exit code (0 pass, 1 failure).
+int report_diff(const DiffResult& result, const DiffCliOptions& options);
+
+// --check EXPECTED [--keep-actual DIR] [--update-goldens] plus the diff options, on render,
+// weights and bake.
+struct CheckOptions {
+  std::string expected, keep_actual;
+  bool update_goldens = false;
+  DiffCliOptions diff;
+};
+void add_check_options(CLI::App& cmd, CheckOptions& options);
+// With --check: runs `produce(dir)` into a temporary folder, then compares `dir / name` (name
+// empty: the whole folder) with EXPECTED, keeps or promotes the outputs as asked, and returns
+// diff's exit code. Without --check: produce(output) and 0.
+int run_checked(const CheckOptions& check, const std::string& output, const std::string& name,
+                const std::function<void(const std::string& output)>& produce);
 
 }  // namespace skinbake::cli

@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<skinbake::cli::RunFunction> commands = {
       skinbake::cli::add_info_command(app), skinbake::cli::add_bake_command(app),
-      skinbake::cli::add_render_command(app), skinbake::cli::add_weights_command(app)};
+      skinbake::cli::add_render_command(app), skinbake::cli::add_weights_command(app),
+      skinbake::cli::add_diff_command(app)};
 
   try {
     app.parse(argc, argv);

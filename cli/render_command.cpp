@@ -14,6 +14,7 @@ RunFunction add_render_command(CLI::App& app) {
     bool weights_pass = false;
     std::string joint, mode = "joint";
     int skin = 0;
+    CheckOptions check;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
@@ -25,6 +26,7 @@ RunFunction add_render_command(CLI::App& app) {
   cmd->add_option("--skin", o->skin, "With --weights-pass: skin index")->capture_default_str();
   cmd->add_option("--weights-mode", o->mode, "With --weights-pass: joint, dominant, count or sum")
       ->capture_default_str();
+  add_check_options(*cmd, o->check);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     RenderSequenceOptions options = to_sequence_options(o->render);
@@ -39,7 +41,12 @@ RunFunction add_render_command(CLI::App& app) {
       options.command_options["weights_pass"] = {
           {"joint", o->joint}, {"skin", o->skin}, {"mode", o->mode}};
     }
-    return run_render(scene, o->render, options, diagnostics);
+    return run_checked(o->check, o->render.output, "", [&](const std::string& output) {
+      options.output_dir = output;
+      RenderCliOptions cli = o->render;
+      cli.output = output;
+      run_render(scene, cli, options, diagnostics);
+    });
   };
 }
 

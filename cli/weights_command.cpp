@@ -15,6 +15,7 @@ RunFunction add_weights_command(CLI::App& app) {
     std::string joint, mode = "joint";
     int skin = 0;
     bool animate = false, legend = false;
+    CheckOptions check;
   };
   auto o = std::make_shared<Options>();
   o->render.pattern = "weights_%04d";
@@ -29,6 +30,7 @@ RunFunction add_weights_command(CLI::App& app) {
   cmd->add_flag("--animate", o->animate,
                 "Render every frame of the clip (default: one image of the rest pose)");
   cmd->add_flag("--legend", o->legend, "Draw the colour bar (or swatches) into the image corner");
+  add_check_options(*cmd, o->check);
 
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
@@ -48,11 +50,15 @@ RunFunction add_weights_command(CLI::App& app) {
     options.command_options["mode"] = o->mode;
     options.command_options["animate"] = o->animate;
     options.command_options["legend"] = o->legend;
-    const int code = run_render(scene, o->render, options, diagnostics);
-    AtomicFile legend(std::filesystem::path(o->render.output) / "weights_legend.json");
-    legend.write(colors->legend.dump(2) + "\n");
-    legend.commit();
-    return code;
+    return run_checked(o->check, o->render.output, "", [&](const std::string& output) {
+      options.output_dir = output;
+      RenderCliOptions cli = o->render;
+      cli.output = output;
+      run_render(scene, cli, options, diagnostics);
+      AtomicFile legend(std::filesystem::path(output) / "weights_legend.json");
+      legend.write(colors->legend.dump(2) + "\n");
+      legend.commit();
+    });
   };
 }
 

@@ -45,6 +45,7 @@ add_library(skinbake_lib STATIC
   skin/cpu_skinner.cpp
   skin/gpu_skinner.cpp
   report/scene_info.cpp
+  compare/diff.cpp
   image/image_io.cpp
   image/image_writer_pool.cpp
   render/camera.cpp
@@ -53,6 +54,7 @@ add_library(skinbake_lib STATIC
   render/render_sequence.cpp
   bake/bake.cpp
   cache/atomic_file.cpp
+  cache/cache_reader.cpp
   cache/cache_writer.cpp
   cache/flat_cache.cpp
   cache/pc2_writer.cpp

@@ -4,14 +4,14 @@ include(GoogleTest)
 set(SKINBAKE_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
     "Third-party test assets (tests that need them skip when the folder is absent)")
 
-add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp)
+add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp)
 target_include_directories(skinbake_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(skinbake_test_support PUBLIC
   SKINBAKE_SHARED_ASSETS="${SKINBAKE_SHARED_ASSETS}"
   SKINBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKINBAKE_BINARY="$<TARGET_FILE:skinbake>"
   SKINBAKE_MAKE_TUBE="$<TARGET_FILE:make_tube>")
-target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authoring GTest::gtest GTest::gtest_main
+target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authoring skinbake_tinygltf GTest::gtest GTest::gtest_main
                       PkgConfig::OpenImageIO)
 
 set(UNIT_TESTS
@@ -39,7 +39,7 @@ add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/example_test.cpp)
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp)
 target_link_libraries(e2e_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 add_dependencies(e2e_tests skinbake make_tube)
 gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)

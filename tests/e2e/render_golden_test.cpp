@@ -9,6 +9,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "support/image_read.h"
+#include "support/nudged_asset.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 #include "support/test_paths.h"
@@ -62,33 +63,22 @@ TEST(RenderGolden, ExampleMatchesTheGoldens) {
   }
 }
 
-TEST(RenderGolden, OneDegreeOnOneJointIsCaught) {
-  // A copy of the example whose spine_1 rotation keys are all turned 1 more degree about Z.
+TEST(RenderGolden, ExampleCiGoldensPassTheirCheck) {
+  // examples/ci/check_example.sh's command, against the goldens it committed.
   test::TempDir dir;
-  tinygltf::Model model;
-  tinygltf::TinyGLTF io;
-  std::string err, warn;
-  ASSERT_TRUE(io.LoadASCIIFromFile(&model, &err, &warn,
-                                   (test::source_dir() / "examples/tube/tube.gltf").string()))
-      << err;
-  const glm::quat nudge = glm::angleAxis(glm::radians(1.0f), glm::vec3(0, 0, 1));
-  int changed = 0;
-  for (const auto& channel : model.animations[0].channels) {
-    if (model.nodes[channel.target_node].name != "spine_1") continue;
-    const tinygltf::Accessor& accessor =
-        model.accessors[model.animations[0].samplers[channel.sampler].output];
-    const tinygltf::BufferView& view = model.bufferViews[accessor.bufferView];
-    float* q = reinterpret_cast<float*>(model.buffers[view.buffer].data.data() + view.byteOffset +
-                                        accessor.byteOffset);
-    for (size_t k = 0; k < accessor.count; ++k, q += 4) {
-      const glm::quat turned = nudge * glm::quat(q[3], q[0], q[1], q[2]);
-      q[0] = turned.x, q[1] = turned.y, q[2] = turned.z, q[3] = turned.w;
-      ++changed;
-    }
-  }
-  ASSERT_GT(changed, 0);
+  const auto r = test::run_skinbake(
+      {"render", (test::source_dir() / "examples/tube/tube.gltf").string(),
+       (dir / "frames").string(), "--size", "128x128", "--frames", "0-60", "--quiet", "--check",
+       (test::source_dir() / "examples/ci/goldens").string(), "--fail", "0.047", "--failpercent",
+       "0.1"});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("compared 62, passed 62"), std::string::npos) << r.out;
+}
+
+TEST(RenderGolden, OneDegreeOnOneJointIsCaught) {
+  test::TempDir dir;
   const std::string copy = (dir / "tube_nudged.gltf").string();
-  ASSERT_TRUE(io.WriteGltfSceneToFile(&model, copy, true, true, true, false));
+  test::write_nudged_tube(copy, "spine_1", 1.0f);
   render(copy, dir / "out");
   int failed = 0;
   for (const char* frame : kFrames) {

@@ -1,0 +1,103 @@
+#include "cache/cache_reader.h"
+
+#include <cstring>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace skinbake {
+namespace {
+
+std::string slurp(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot be read", path.string()));
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::uint32_t u32(const std::string& b, size_t at, bool big_endian) {
+  if (at + 4 > b.size()) throw std::out_of_range("short");
+  const auto* p = reinterpret_cast<const unsigned char*>(b.data() + at);
+  return big_endian ? (std::uint32_t(p[0]) << 24 | std::uint32_t(p[1]) << 16 |
+                       std::uint32_t(p[2]) << 8 | p[3])
+                    : (std::uint32_t(p[3]) << 24 | std::uint32_t(p[2]) << 16 |
+                       std::uint32_t(p[1]) << 8 | p[0]);
+}
+
+float f32(const std::string& b, size_t at, bool big_endian) {
+  const std::uint32_t bits = u32(b, at, big_endian);
+  float v;
+  std::memcpy(&v, &bits, 4);
+  return v;
+}
+
+CacheData read_points(const std::string& bytes, size_t offset, int frames, int points,
+                      bool big_endian, const std::filesystem::path& path) {
+  if (frames < 0 || points < 0 || offset + size_t(frames) * points * 12 != bytes.size())
+    throw InputError(fmt::format("{}: {} frames of {} points do not fill the file ({} bytes)",
+                                 path.string(), frames, points, bytes.size()));
+  CacheData data;
+  data.points = points;
+  for (int f = 0; f < frames; ++f) {
+    std::vector<glm::vec3>& frame = data.frames.emplace_back(points);
+    for (int p = 0; p < points; ++p)
+      for (int c = 0; c < 3; ++c)
+        frame[p][c] = f32(bytes, offset + (size_t(f) * points + p) * 12 + c * 4, big_endian);
+  }
+  return data;
+}
+
+}  // namespace
+
+CacheData read_cache(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  const std::string bytes = slurp(path);
+  try {
+    if (ext == ".pc2") {
+      if (bytes.compare(0, 12, std::string("POINTCACHE2\0", 12)) != 0)
+        throw InputError(fmt::format("{}: not a PC2 file (no POINTCACHE2 header)", path.string()));
+      return read_points(bytes, 32, int(u32(bytes, 28, false)), int(u32(bytes, 16, false)), false,
+                         path);
+    }
+    if (ext == ".mdd") {
+      const int frames = int(u32(bytes, 0, true)), points = int(u32(bytes, 4, true));
+      return read_points(bytes, 8 + size_t(std::max(frames, 0)) * 4, frames, points, true, path);
+    }
+    if (ext == ".npy") {
+      if (bytes.compare(0, 6, "\x93NUMPY") != 0)
+        throw InputError(fmt::format("{}: not a NumPy file", path.string()));
+      const size_t length =
+          static_cast<unsigned char>(bytes.at(8)) | (static_cast<unsigned char>(bytes.at(9)) << 8);
+      const std::string header = bytes.substr(10, length);
+      std::smatch m;
+      if (header.find("'<f4'") == std::string::npos ||
+          !std::regex_search(header, m, std::regex(R"('shape': \((\d+), (\d+), 3\))")))
+        throw InputError(fmt::format("{}: not a float32 (frames, points, 3) array", path.string()));
+      return read_points(bytes, 10 + length, std::stoi(m[1]), std::stoi(m[2]), false, path);
+    }
+    if (ext == ".obj") {
+      CacheData data;
+      std::vector<glm::vec3>& frame = data.frames.emplace_back();
+      std::istringstream in(bytes);
+      for (std::string line; std::getline(in, line);) {
+        if (line.rfind("v ", 0) != 0) continue;
+        glm::vec3 v;
+        if (std::sscanf(line.c_str() + 2, "%f %f %f", &v.x, &v.y, &v.z) != 3)
+          throw InputError(fmt::format("{}: malformed vertex line '{}'", path.string(), line));
+        frame.push_back(v);
+      }
+      data.points = static_cast<int>(frame.size());
+      return data;
+    }
+  } catch (const std::out_of_range&) {
+    throw InputError(fmt::format("{}: truncated", path.string()));
+  }
+  throw InputError(fmt::format("{}: not a vertex cache (.pc2, .mdd, .npy, .obj)", path.string()));
+}
+
+}  // namespace skinbake
