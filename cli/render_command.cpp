@@ -34,7 +34,6 @@ RunFunction add_render_command(CLI::App& app) {
     const Scene scene = load_scene(o->render.asset, diagnostics);
     if (o->weights_pass) {
       if (o->joint.empty()) throw InputError("--weights-pass needs --joint INDEX|NAME");
-      if (scene.skins.empty()) throw InputError(scene.source + ": has no skin to show weights of");
       const WeightMode mode = parse_weight_mode(o->mode);
       options.second_pass_colors =
           weight_colors(scene, o->skin, find_joint(scene, o->skin, o->joint), mode).per_mesh;

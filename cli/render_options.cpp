@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "image/image_io.h"
 
 namespace skinbake::cli {
 namespace {
@@ -30,10 +31,7 @@ glm::vec4 parse_background(const std::string& text) {
   const int n = std::sscanf(text.c_str(), "%f,%f,%f,%f", &c[0], &c[1], &c[2], &c[3]);
   if (n != 3 && n != 4)
     throw InputError(fmt::format("--background '{}' is not R,G,B[,A] or transparent", text));
-  auto to_linear = [](float s) {
-    return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
-  };
-  return glm::vec4(to_linear(c[0]), to_linear(c[1]), to_linear(c[2]), c[3]);
+  return glm::vec4(srgb_to_linear(c[0]), srgb_to_linear(c[1]), srgb_to_linear(c[2]), c[3]);
 }
 
 }  // namespace

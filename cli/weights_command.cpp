@@ -38,7 +38,6 @@ RunFunction add_weights_command(CLI::App& app) {
     const WeightMode mode = parse_weight_mode(o->mode);
     Diagnostics diagnostics;
     const Scene scene = load_scene(o->render.asset, diagnostics);
-    if (scene.skins.empty()) throw InputError(scene.source + ": has no skin to show weights of");
     const int joint = find_joint(scene, o->skin, o->joint);
     const auto colors = std::make_shared<WeightColors>(weight_colors(scene, o->skin, joint, mode));
     options.settings.vertex_colors = colors->per_mesh;

@@ -39,6 +39,14 @@ float linear_to_srgb(float linear) {
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
+float srgb_to_linear(float s) {
+  return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
+}
+
+glm::vec3 srgb_to_linear(glm::vec3 srgb) {
+  return {srgb_to_linear(srgb.r), srgb_to_linear(srgb.g), srgb_to_linear(srgb.b)};
+}
+
 void write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
                  bool with_depth) {
   // The extension tells OpenImageIO the format; the temporary name keeps it at the end.

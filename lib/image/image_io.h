@@ -28,5 +28,8 @@ DecodedImage decode_texture(const TextureImage& texture, const std::string& what
 
 // Linear to sRGB transfer function, [0, 1] -> [0, 1].
 float linear_to_srgb(float linear);
+// Its inverse, per channel.
+float srgb_to_linear(float srgb);
+glm::vec3 srgb_to_linear(glm::vec3 srgb);
 
 }  // namespace skinbake

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "image/image_io.h"
 #include "skin/skin_weights.h"
 
 namespace skinbake {
@@ -47,13 +48,8 @@ glm::vec3 categorical_srgb(int index) {
   return glm::vec3((c >> 16) & 0xff, (c >> 8) & 0xff, c & 0xff) / 255.0f;
 }
 
-glm::vec3 srgb_to_linear(glm::vec3 srgb) {
-  for (int i = 0; i < 3; ++i)
-    srgb[i] = srgb[i] <= 0.04045f ? srgb[i] / 12.92f : std::pow((srgb[i] + 0.055f) / 1.055f, 2.4f);
-  return srgb;
-}
-
 int find_joint(const Scene& scene, int skin, const std::string& index_or_name) {
+  if (scene.skins.empty()) throw InputError(scene.source + ": has no skin to show weights of");
   if (skin < 0 || skin >= static_cast<int>(scene.skins.size()))
     throw InputError(fmt::format("{}: --skin {} does not exist ({} skins)", scene.source, skin,
                                  scene.skins.size()));

@@ -24,10 +24,9 @@ glm::vec3 turbo_srgb(float t);
 // Up to 20 clearly distinct sRGB colours for `dominant` mode, cycling past 20.
 glm::vec3 categorical_srgb(int index);
 
-glm::vec3 srgb_to_linear(glm::vec3 srgb);
-
 // Resolves --joint: an index into skin.joints (as `info` prints) or a joint name. Throws
-// InputError listing every "index name" of the skin when it matches none.
+// InputError when the scene has no skin, or listing every "index name" of the skin when it
+// matches none.
 int find_joint(const Scene& scene, int skin, const std::string& index_or_name);
 
 struct WeightColors {
