@@ -12,7 +12,8 @@ namespace skinbake::cli {
 
 RunFunction add_bake_command(CLI::App& app) {
   struct Options {
-    std::string asset, output, format, space = "world", skinner = "gpu", gl = "auto";
+    std::string asset, output, format, space = "world", skinner = "gpu", gl = "auto",
+                                       skinning = "linear";
     FrameOptions frames;
     int device = -1;
     bool normals = false, include_rigid = false, verbose = false, quiet = false;
@@ -38,6 +39,9 @@ RunFunction add_bake_command(CLI::App& app) {
                 "Append rigid (unskinned) meshes after the skinned ones");
   cmd->add_option("--skinner", options->skinner, "gpu (offscreen GL) or cpu (the reference)")
       ->capture_default_str();
+  cmd->add_option("--skinning", options->skinning,
+                  "linear (linear blend) or dq (dual quaternion: keeps the volume of bent joints)")
+      ->capture_default_str();
   cmd->add_option("--gl", options->gl, "GL backend: auto, egl or osmesa")->capture_default_str();
   cmd->add_option("--device", options->device, "EGL device index (default: the first GPU)");
   cmd->add_flag("--verbose", options->verbose, "Print the GL context and timings on stderr");
@@ -57,6 +61,7 @@ RunFunction add_bake_command(CLI::App& app) {
     bake_options.normals = options->normals;
     bake_options.include_rigid = options->include_rigid;
     bake_options.skinner = parse_skinner(options->skinner);
+    bake_options.skinning = parse_skinning_method(options->skinning);
     bake_options.gl = GlOptions{parse_gl_backend(options->gl), options->device};
 
     Diagnostics diagnostics;

@@ -53,6 +53,9 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
       ->capture_default_str();
   cmd.add_option("--msaa", o.msaa, "Samples per pixel: 1, 2, 4 or 8")->capture_default_str();
   cmd.add_option("--shading", o.shading, "lit, normals or unlit")->capture_default_str();
+  cmd.add_option("--skinning", o.skinning,
+                 "linear (linear blend) or dq (dual quaternion: keeps the volume of bent joints)")
+      ->capture_default_str();
   cmd.add_flag("--depth", o.depth, "EXR: add a Z channel (eye distance)");
   cmd.add_flag("--resume", o.resume, "Skip frames whose files already exist");
   cmd.add_option("--gl", o.gl, "GL backend: auto, egl or osmesa")->capture_default_str();
@@ -74,6 +77,7 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
     throw InputError(fmt::format("--msaa must be 1, 2, 4 or 8, not {}", o.msaa));
   options.settings.msaa = o.msaa;
   options.settings.shading = parse_shading(o.shading);
+  options.settings.skinning = parse_skinning_method(o.skinning);
   options.settings.background = parse_background(o.background);
   options.format = parse_image_format(o.format);
   options.pattern = o.pattern;
@@ -88,8 +92,9 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
       {"clip", o.frames.clip}, {"fps", o.frames.fps},  {"frames", o.frames.frames},
       {"size", o.size},        {"format", o.format},   {"pattern", o.pattern},
       {"camera", o.camera},    {"fov", o.fov},         {"background", o.background},
-      {"msaa", o.msaa},        {"shading", o.shading}, {"depth", o.depth},
-      {"resume", o.resume},    {"gl", o.gl},           {"device", o.device}};
+      {"msaa", o.msaa},        {"shading", o.shading}, {"skinning", o.skinning},
+      {"depth", o.depth},      {"resume", o.resume},   {"gl", o.gl},
+      {"device", o.device}};
   return options;
 }
 

@@ -14,7 +14,7 @@ namespace skinbake::cli {
 struct RenderCliOptions {
   std::string asset, output, size = "1024x1024", format = "png", pattern = "frame_%04d",
                              camera = "auto";
-  std::string background = "0.46,0.46,0.46", shading = "lit", gl = "auto";
+  std::string background = "0.46,0.46,0.46", shading = "lit", gl = "auto", skinning = "linear";
   FrameOptions frames;
   double fov = 40.0;
   int msaa = 4, device = -1;

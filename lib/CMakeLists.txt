@@ -33,6 +33,9 @@ add_library(skinbake_lib STATIC
   import/input_file.cpp
   import/load_scene.cpp
   anim/sampler.cpp
+  anim/polar_decomposition.cpp
+  anim/matrix_keys.cpp
+  anim/dual_quaternion.cpp
   gl/gl_context.cpp
   gl/gl_objects.cpp
   gl/shader_source.cpp
@@ -42,6 +45,8 @@ add_library(skinbake_lib STATIC
   anim/pose.cpp
   anim/frame_range.cpp
   skin/skin_weights.cpp
+  skin/morph.cpp
+  skin/skinning_method.cpp
   skin/cpu_skinner.cpp
   skin/gpu_skinner.cpp
   report/scene_info.cpp

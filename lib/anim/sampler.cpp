@@ -124,6 +124,41 @@ glm::dmat4 sample_matrix_channel(const Channel& channel, double t) {
   return a + (b - a) * span.s;
 }
 
+std::vector<double> sample_weights_channel(const Channel& channel, double t) {
+  const size_t n = static_cast<size_t>(channel.targets);
+  const bool cubic_keys = channel.interpolation == Interpolation::kCubicSpline;
+  const size_t per_key = cubic_keys ? 3 * n : n;
+  const size_t value_offset = cubic_keys ? n : 0;  // in-tangents come first in a cubic key
+  auto value = [&](size_t k, size_t i) {
+    return double(channel.weights[k * per_key + value_offset + i]);
+  };
+  std::vector<double> out(n);
+  KeySpan span = locate(channel, t);
+  if (span.outside) {  // linear extrapolation through the two end keys
+    const double t0 = channel.times[span.k], t1 = channel.times[span.k1];
+    const double s = (t - t0) / (t1 - t0);
+    for (size_t i = 0; i < n; ++i)
+      out[i] = value(span.k, i) + s * (value(span.k1, i) - value(span.k, i));
+    return out;
+  }
+  if (span.k == span.k1 || channel.interpolation == Interpolation::kStep) {
+    for (size_t i = 0; i < n; ++i) out[i] = value(span.k, i);
+  } else if (channel.interpolation == Interpolation::kLinear) {
+    for (size_t i = 0; i < n; ++i)
+      out[i] = value(span.k, i) + span.s * (value(span.k1, i) - value(span.k, i));
+  } else {
+    const double dt = double(channel.times[span.k1]) - channel.times[span.k];
+    const double s = span.s, s2 = s * s, s3 = s2 * s;
+    for (size_t i = 0; i < n; ++i) {
+      const double b0 = channel.weights[span.k * per_key + 2 * n + i];  // out-tangent of k
+      const double a1 = channel.weights[span.k1 * per_key + i];         // in-tangent of k + 1
+      out[i] = (2 * s3 - 3 * s2 + 1) * value(span.k, i) + dt * (s3 - 2 * s2 + s) * b0 +
+               (-2 * s3 + 3 * s2) * value(span.k1, i) + dt * (s3 - s2) * a1;
+    }
+  }
+  return out;
+}
+
 Pose rest_pose(const Scene& scene) {
   Pose pose(scene.nodes.size());
   for (size_t i = 0; i < scene.nodes.size(); ++i) {
@@ -132,6 +167,7 @@ Pose rest_pose(const Scene& scene) {
     p.translation = glm::dvec3(rest.translation);
     p.rotation = glm::normalize(glm::dquat(rest.rotation));
     p.scale = glm::dvec3(rest.scale);
+    p.weights.assign(scene.nodes[i].weights.begin(), scene.nodes[i].weights.end());
     if (rest.matrix) {
       p.use_matrix = true;
       p.matrix = glm::dmat4(*rest.matrix);
@@ -146,6 +182,10 @@ Pose sample_clip(const Scene& scene, const Clip& clip, double t) {
   for (const Channel& channel : clip.channels) {
     if (channel.path == ChannelPath::kMatrix) continue;
     NodePose& p = pose[channel.node];
+    if (channel.path == ChannelPath::kWeights) {
+      p.weights = sample_weights_channel(channel, t);
+      continue;
+    }
     p.use_matrix = false;  // an animated node is driven by its (decomposed) TRS
     const glm::dvec4 v = sample_channel(channel, t);
     switch (channel.path) {
@@ -159,6 +199,7 @@ Pose sample_clip(const Scene& scene, const Clip& clip, double t) {
         p.scale = glm::dvec3(v);
         break;
       case ChannelPath::kMatrix:
+      case ChannelPath::kWeights:
         break;
     }
   }

@@ -20,6 +20,7 @@ struct NodePose {
   glm::dvec3 scale{1.0};
   bool use_matrix = false;
   glm::dmat4 matrix{1.0};
+  std::vector<double> weights;  // morph target weights of its meshes; missing entries are 0
 };
 
 // Local transforms of every node, indexed like Scene::nodes.
@@ -34,7 +35,12 @@ glm::dvec4 sample_channel(const Channel& channel, double t);
 // LINEAR sampler), STEP holds; the same clamping and key snapping as sample_channel.
 glm::dmat4 sample_matrix_channel(const Channel& channel, double t);
 
-// Every node at its rest transform.
+// Morph target weights of a kWeights channel at time t (channel.targets values), interpolated
+// per target as glTF defines (STEP, LINEAR, CUBICSPLINE), never clamped; the same clamping and
+// key snapping as sample_channel.
+std::vector<double> sample_weights_channel(const Channel& channel, double t);
+
+// Every node at its rest transform (and rest morph weights).
 Pose rest_pose(const Scene& scene);
 
 // The rest pose with every channel of `clip` applied at time t (seconds, the clip's time base).

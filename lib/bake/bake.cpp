@@ -107,7 +107,7 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   if (options.skinner == SkinnerKind::kGpu) {
     context = create_gl_context(options.gl);
     report.gl = context->info();
-    gpu = std::make_unique<GpuSkinner>(scene, meshes);
+    gpu = std::make_unique<GpuSkinner>(scene, meshes, options.skinning);
   }
   const std::unique_ptr<CacheWriter> writer =
       open_cache_writer(options.format, options.output, layout);
@@ -139,7 +139,8 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   } else {
     for (int frame = range.first; frame <= range.last; ++frame) {
       const auto start = Clock::now();
-      const std::vector<SkinnedVertices> posed = cpu_pose_meshes(scene, pose_at(frame));
+      const std::vector<SkinnedVertices> posed =
+          cpu_pose_meshes(scene, pose_at(frame), options.skinning);
       positions.clear();
       normals.clear();
       for (int m : meshes) {
@@ -170,6 +171,7 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   manifest["space"] = options.space == CacheSpace::kWorld ? "world" : "rest";
   manifest["normals"] = options.normals;
   manifest["skinner"] = gpu ? "gpu" : "cpu";
+  manifest["skinning"] = skinning_method_name(options.skinning);
   nlohmann::json parts = nlohmann::json::array();
   for (const auto& part : layout.meshes)
     parts.push_back(

@@ -13,6 +13,7 @@
 #include "cache/cache_writer.h"
 #include "gl/gl_context.h"
 #include "scene/scene.h"
+#include "skin/skinning_method.h"
 
 namespace skinbake {
 
@@ -31,6 +32,7 @@ struct BakeOptions {
   bool normals = false;
   bool include_rigid = false;
   SkinnerKind skinner = SkinnerKind::kGpu;
+  SkinningMethod skinning = SkinningMethod::kLinear;
   GlOptions gl;
 };
 

@@ -15,6 +15,7 @@
 #include <assimp/Importer.hpp>
 #include <glm/gtx/matrix_decompose.hpp>
 
+#include "anim/matrix_keys.h"
 #include "anim/pose.h"
 #include "anim/sampler.h"
 #include "core/error.h"
@@ -450,7 +451,22 @@ void Importer::use_file_matrices(const std::vector<MatrixTrack>& tracks) {
       scene.report.matrix_tracks_assimp_error =
           std::max(scene.report.matrix_tracks_assimp_error, worst);
       clip.duration = std::max(clip.duration, matrix.times.back());
-      others.push_back(std::move(matrix));
+      if (std::optional<std::vector<Channel>> parts = split_matrix_channel(matrix)) {
+        for (Channel& part : *parts) others.push_back(std::move(part));
+      } else {
+        // A shear or projective key has no TRS to interpolate: keep COLLADA's element-wise
+        // interpolation for this joint, and say so once.
+        const std::string& name = scene.nodes[node->second].name;
+        std::vector<std::string>& joints = scene.report.elementwise_matrix_joints;
+        if (std::find(joints.begin(), joints.end(), name) == joints.end()) {
+          joints.push_back(name);
+          diagnostics.warn(fmt::format(
+              "{}: joint '{}' has matrix keys that are not translation-rotation-scale (shear or "
+              "projection); they are interpolated element by element",
+              path, name));
+        }
+        others.push_back(std::move(matrix));
+      }
       clip.channels = std::move(others);
     }
   }

@@ -105,8 +105,17 @@ struct Importer {
   void import_primitive(const tinygltf::Mesh& mesh, int mesh_index, int prim_index, int scene_node,
                         int skin);
   void read_influences(const tinygltf::Primitive& prim, const std::string& role, Mesh& out);
+  void read_targets(const tinygltf::Mesh& mesh, const tinygltf::Primitive& prim,
+                    const std::string& label, Mesh& out);
+  void import_weights_channel(const tinygltf::AnimationChannel& ch,
+                              const tinygltf::AnimationSampler& sampler, const std::string& label,
+                              size_t c, Clip& clip);
   void import_images();
   void import_clips();
+  Interpolation interpolation_of(const tinygltf::AnimationSampler& sampler,
+                                 const std::string& label, int index) const;
+  std::vector<float> key_times(const tinygltf::AnimationSampler& sampler, const std::string& label,
+                               int index);
 };
 
 void Importer::import_nodes() {
@@ -166,6 +175,17 @@ void Importer::import_nodes() {
       for (int r = 0; r < 4; ++r)
         if (!std::isfinite(rest[c][r]))
           error(fmt::format("node {} ('{}') has a non-finite transform", gltf_index, node.name));
+    // Morph weights: node.weights overrides mesh.weights (checked against the target count
+    // when the mesh is read).
+    if (!src.weights.empty())
+      node.weights.assign(src.weights.begin(), src.weights.end());
+    else if (src.mesh >= 0 && src.mesh < static_cast<int>(model.meshes.size()))
+      node.weights.assign(model.meshes[src.mesh].weights.begin(),
+                          model.meshes[src.mesh].weights.end());
+    for (float w : node.weights)
+      if (!std::isfinite(w))
+        fail(fmt::format("node {} ('{}') has a non-finite morph target weight", gltf_index,
+                         node.name));
     if (src.camera >= 0 && src.camera < static_cast<int>(model.cameras.size())) {
       const tinygltf::Camera& camera = model.cameras[src.camera];
       const float yfov = camera.type == "perspective"
@@ -246,8 +266,13 @@ void Importer::import_meshes() {
       fail(fmt::format("node {} uses a missing mesh {}", gltf_of_scene[n], src.mesh));
     const tinygltf::Mesh& mesh = model.meshes[src.mesh];
     const int skin = src.skin >= 0 ? skin_map[src.skin] : -1;
-    for (size_t p = 0; p < mesh.primitives.size(); ++p)
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      const size_t targets = mesh.primitives[p].targets.size();
+      if (!src.weights.empty() && src.weights.size() != targets)
+        fail(fmt::format("node {} lists {} morph target weights for mesh {} with {} targets",
+                         gltf_of_scene[n], src.weights.size(), src.mesh, targets));
       import_primitive(mesh, src.mesh, static_cast<int>(p), static_cast<int>(n), skin);
+    }
   }
 }
 
@@ -282,9 +307,6 @@ void Importer::import_primitive(const tinygltf::Mesh& mesh, int mesh_index, int 
         fmt::format("{}: {} is not made of triangles (mode {}); skipped", path, label, prim.mode));
     return;
   }
-  if (!prim.targets.empty())
-    diagnostics.warn(
-        fmt::format("{}: morph targets are not supported yet; they are ignored", path));
   auto attribute = [&](const std::string& name) {
     auto it = prim.attributes.find(name);
     return it == prim.attributes.end() ? -1 : it->second;
@@ -333,6 +355,8 @@ void Importer::import_primitive(const tinygltf::Mesh& mesh, int mesh_index, int 
       }
   }
 
+  read_targets(mesh, prim, label, out);
+
   if (prim.indices >= 0) {
     const AccessorRef where = ref(prim.indices, "indices of " + label);
     gltf::UintData indices = gltf::read_uints(where, 1);
@@ -377,6 +401,46 @@ void Importer::import_primitive(const tinygltf::Mesh& mesh, int mesh_index, int 
     }
   }
   scene.meshes.push_back(std::move(out));
+}
+
+// Morph target names: glTF has no field for them; exporters (Blender, three.js, gltfpack) put
+// them in mesh.extras.targetNames.
+std::string target_name(const tinygltf::Mesh& mesh, size_t t) {
+  if (mesh.extras.Has("targetNames")) {
+    const tinygltf::Value& names = mesh.extras.Get("targetNames");
+    if (names.IsArray() && t < names.ArrayLen() && names.Get(static_cast<int>(t)).IsString())
+      return names.Get(static_cast<int>(t)).Get<std::string>();
+  }
+  return fmt::format("target_{}", t);
+}
+
+void Importer::read_targets(const tinygltf::Mesh& mesh, const tinygltf::Primitive& prim,
+                            const std::string& label, Mesh& out) {
+  const int n = static_cast<int>(out.positions.size());
+  if (!mesh.weights.empty() && mesh.weights.size() != prim.targets.size())
+    fail(fmt::format("{} has {} morph targets but the mesh lists {} weights", label,
+                     prim.targets.size(), mesh.weights.size()));
+  for (size_t t = 0; t < prim.targets.size(); ++t) {
+    MorphTarget target;
+    target.name = target_name(mesh, t);
+    auto read = [&](const char* attribute, std::vector<glm::vec3>& deltas) {
+      auto it = prim.targets[t].find(attribute);
+      if (it == prim.targets[t].end()) return;
+      const AccessorRef where =
+          ref(it->second, fmt::format("{} of morph target {} of {}", attribute, t, label));
+      const gltf::FloatData data = gltf::read_floats(where, 3);
+      if (data.count != n)
+        fail(fmt::format("accessor {} ({}): {} elements for {} positions", where.index, where.role,
+                         data.count, n));
+      check_finite(data, where);
+      deltas.resize(n);
+      for (int i = 0; i < n; ++i)
+        deltas[i] = glm::vec3(data.values[3 * i], data.values[3 * i + 1], data.values[3 * i + 2]);
+    };
+    read("POSITION", target.position_deltas);
+    read("NORMAL", target.normal_deltas);
+    out.targets.push_back(std::move(target));
+  }
 }
 
 void Importer::read_influences(const tinygltf::Primitive& prim, const std::string& label,
@@ -462,6 +526,65 @@ void Importer::import_images() {
   }
 }
 
+Interpolation Importer::interpolation_of(const tinygltf::AnimationSampler& sampler,
+                                         const std::string& label, int index) const {
+  if (sampler.interpolation == "STEP") return Interpolation::kStep;
+  if (sampler.interpolation == "LINEAR" || sampler.interpolation.empty())
+    return Interpolation::kLinear;
+  if (sampler.interpolation == "CUBICSPLINE") return Interpolation::kCubicSpline;
+  fail(fmt::format("{} sampler {} has an unknown interpolation '{}'", label, index,
+                   sampler.interpolation));
+}
+
+std::vector<float> Importer::key_times(const tinygltf::AnimationSampler& sampler,
+                                       const std::string& label, int index) {
+  const AccessorRef in_ref =
+      ref(sampler.input, fmt::format("input of {} sampler {}", label, index));
+  const gltf::FloatData times = gltf::read_floats(in_ref, 1);
+  check_finite(times, in_ref);
+  if (times.count == 0) fail(fmt::format("accessor {} ({}): no keys", in_ref.index, in_ref.role));
+  for (int k = 1; k < times.count; ++k)
+    if (!(times.values[k] > times.values[k - 1]))
+      fail(fmt::format("accessor {} ({}): key times do not increase at key {}", in_ref.index,
+                       in_ref.role, k));
+  return times.values;
+}
+
+void Importer::import_weights_channel(const tinygltf::AnimationChannel& ch,
+                                      const tinygltf::AnimationSampler& sampler,
+                                      const std::string& label, size_t c, Clip& clip) {
+  const tinygltf::Node& node = model.nodes[ch.target_node];
+  size_t targets = 0;  // the same in every primitive, as glTF requires; the largest if not
+  if (node.mesh >= 0 && node.mesh < static_cast<int>(model.meshes.size()))
+    for (const tinygltf::Primitive& prim : model.meshes[node.mesh].primitives)
+      targets = std::max(targets, prim.targets.size());
+  if (targets == 0) {
+    diagnostics.warn(fmt::format(
+        "{}: {} channel {} animates morph weights of node {}, which has no morph targets; ignored",
+        path, label, c, ch.target_node));
+    return;
+  }
+  Channel channel;
+  channel.node = node_map[ch.target_node];
+  channel.path = ChannelPath::kWeights;
+  channel.interpolation = interpolation_of(sampler, label, ch.sampler);
+  channel.targets = static_cast<int>(targets);
+  channel.times = key_times(sampler, label, ch.sampler);
+  const AccessorRef out_ref =
+      ref(sampler.output, fmt::format("output of {} sampler {}", label, ch.sampler));
+  const gltf::FloatData values = gltf::read_floats(out_ref, 1);
+  check_finite(values, out_ref);
+  const int per_key = channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
+  const size_t expected = channel.times.size() * per_key * channel.targets;
+  if (static_cast<size_t>(values.count) != expected)
+    fail(fmt::format("accessor {} ({}): {} weights for {} keys x {} morph targets{} (expected {})",
+                     out_ref.index, out_ref.role, values.count, channel.times.size(),
+                     channel.targets, per_key == 3 ? " x 3 (CUBICSPLINE)" : "", expected));
+  channel.weights = values.values;
+  clip.duration = std::max(clip.duration, channel.times.back());
+  clip.channels.push_back(std::move(channel));
+}
+
 void Importer::import_clips() {
   for (size_t a = 0; a < model.animations.size(); ++a) {
     const tinygltf::Animation& src = model.animations[a];
@@ -471,11 +594,6 @@ void Importer::import_clips() {
                                                : fmt::format("animation {} ('{}')", a, src.name);
     for (size_t c = 0; c < src.channels.size(); ++c) {
       const tinygltf::AnimationChannel& ch = src.channels[c];
-      if (ch.target_path == "weights") {
-        diagnostics.warn(
-            fmt::format("{}: morph target weight animation is not supported yet; ignored", path));
-        continue;
-      }
       if (ch.target_node < 0 || ch.target_node >= static_cast<int>(model.nodes.size()))
         fail(fmt::format("{} channel {} targets a missing node {}", label, c, ch.target_node));
       if (node_map[ch.target_node] < 0) {
@@ -487,6 +605,10 @@ void Importer::import_clips() {
       if (ch.sampler < 0 || ch.sampler >= static_cast<int>(src.samplers.size()))
         fail(fmt::format("{} channel {} uses a missing sampler {}", label, c, ch.sampler));
       const tinygltf::AnimationSampler& sampler = src.samplers[ch.sampler];
+      if (ch.target_path == "weights") {
+        import_weights_channel(ch, sampler, label, c, clip);
+        continue;
+      }
       Channel channel;
       channel.node = node_map[ch.target_node];
       int components = 3;
@@ -499,35 +621,17 @@ void Importer::import_clips() {
       else
         fail(
             fmt::format("{} channel {} has an unknown target path '{}'", label, c, ch.target_path));
-      if (sampler.interpolation == "STEP")
-        channel.interpolation = Interpolation::kStep;
-      else if (sampler.interpolation == "LINEAR" || sampler.interpolation.empty())
-        channel.interpolation = Interpolation::kLinear;
-      else if (sampler.interpolation == "CUBICSPLINE")
-        channel.interpolation = Interpolation::kCubicSpline;
-      else
-        fail(fmt::format("{} sampler {} has an unknown interpolation '{}'", label, ch.sampler,
-                         sampler.interpolation));
-
-      const AccessorRef in_ref =
-          ref(sampler.input, fmt::format("input of {} sampler {}", label, ch.sampler));
+      channel.interpolation = interpolation_of(sampler, label, ch.sampler);
+      channel.times = key_times(sampler, label, ch.sampler);
       const AccessorRef out_ref =
           ref(sampler.output, fmt::format("output of {} sampler {}", label, ch.sampler));
-      const gltf::FloatData times = gltf::read_floats(in_ref, 1);
       const gltf::FloatData values = gltf::read_floats(out_ref, components);
-      check_finite(times, in_ref);
       check_finite(values, out_ref);
       const int per_key = channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
-      if (times.count == 0)
-        fail(fmt::format("accessor {} ({}): no keys", in_ref.index, in_ref.role));
-      if (values.count != times.count * per_key)
+      const int keys = static_cast<int>(channel.times.size());
+      if (values.count != keys * per_key)
         fail(fmt::format("accessor {} ({}): {} values for {} keys (expected {})", out_ref.index,
-                         out_ref.role, values.count, times.count, times.count * per_key));
-      channel.times = times.values;
-      for (int k = 1; k < times.count; ++k)
-        if (!(channel.times[k] > channel.times[k - 1]))
-          fail(fmt::format("accessor {} ({}): key times do not increase at key {}", in_ref.index,
-                           in_ref.role, k));
+                         out_ref.role, values.count, keys, keys * per_key));
       for (int v = 0; v < values.count; ++v) {
         const float* p = &values.values[v * components];
         channel.values.emplace_back(p[0], p[1], p[2], components == 4 ? p[3] : 0.0f);

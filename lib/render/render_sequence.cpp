@@ -172,6 +172,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   manifest["clip"] =
       selection.clip ? nlohmann::json(scene.clips[*selection.clip].name) : nlohmann::json(nullptr);
   manifest["fps"] = range.fps;
+  manifest["skinning"] = skinning_method_name(settings.skinning);
   manifest["frames"] = frames;
   manifest["image"] = {{"width", settings.width},
                        {"height", settings.height},

@@ -57,7 +57,7 @@ gl::Framebuffer make_framebuffer(GLuint color, GLuint distance, GLuint depth) {
 }  // namespace
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnostics& diagnostics)
-    : scene_(scene), settings_(settings), skinner_(scene, all_meshes(scene)) {
+    : scene_(scene), settings_(settings), skinner_(scene, all_meshes(scene), settings.skinning) {
   const gl::Shader vertex =
       gl::compile_shader(GL_VERTEX_SHADER, shader_source("render.vert"), "render.vert");
   const gl::Shader fragment =

@@ -22,6 +22,7 @@ struct RenderSettings {
   int width = 1024, height = 1024;
   int msaa = 4;  // samples per pixel (1 = none)
   Shading shading = Shading::kLit;
+  SkinningMethod skinning = SkinningMethod::kLinear;
   glm::vec4 background{0.18f, 0.18f, 0.18f, 1.0f};  // linear RGBA; alpha 0 = transparent
   // When set (one list per scene mesh, one linear colour per vertex), these colours replace the
   // materials: no texture, base colour factor 1 (the weight-visualisation pass).

@@ -36,6 +36,45 @@ std::string format_name(const std::string& path) {
   return ext.empty() ? "unknown" : ext.substr(1);
 }
 
+// How many clips key a target's weight (a weights channel on the mesh's node), and whether any
+// of them changes it (animated) rather than holding one value.
+struct TargetKeys {
+  int clips = 0;
+  bool animated = false;
+};
+TargetKeys target_keys(const Scene& scene, const Mesh& mesh, size_t target) {
+  TargetKeys keys;
+  for (const Clip& clip : scene.clips)
+    for (const Channel& channel : clip.channels) {
+      if (channel.path != ChannelPath::kWeights || channel.node != mesh.node ||
+          target >= static_cast<size_t>(channel.targets))
+        continue;
+      ++keys.clips;
+      const size_t stride = channel.weights.size() / channel.times.size();
+      const size_t offset =
+          channel.interpolation == Interpolation::kCubicSpline ? channel.targets : 0;
+      for (size_t k = 1; k < channel.times.size(); ++k)
+        if (channel.weights[k * stride + offset + target] != channel.weights[offset + target])
+          keys.animated = true;
+    }
+  return keys;
+}
+
+nlohmann::json targets_info(const Scene& scene, const Mesh& mesh) {
+  nlohmann::json targets = nlohmann::json::array();
+  for (size_t t = 0; t < mesh.targets.size(); ++t) {
+    const std::vector<float>& rest = scene.nodes[mesh.node].weights;
+    const TargetKeys keys = target_keys(scene, mesh, t);
+    targets.push_back({{"index", t},
+                       {"name", mesh.targets[t].name},
+                       {"rest_weight", t < rest.size() ? rest[t] : 0.0f},
+                       {"keyed_in_clips", keys.clips},
+                       {"animated", keys.animated},
+                       {"has_normals", !mesh.targets[t].normal_deltas.empty()}});
+  }
+  return targets;
+}
+
 nlohmann::json mesh_info(const Scene& scene, const Mesh& mesh, size_t index, size_t first_vertex,
                          std::vector<std::set<int>>& used_joints,
                          std::vector<std::string>& warnings) {
@@ -51,6 +90,7 @@ nlohmann::json mesh_info(const Scene& scene, const Mesh& mesh, size_t index, siz
   m["has_normals"] = !mesh.normals.empty();
   m["has_uv"] = !mesh.uv0.empty();
   m["has_colors"] = !mesh.colors.empty();
+  m["morph_targets"] = targets_info(scene, mesh);
   m["material"] = {{"name", mesh.material.name},
                    {"base_color_factor",
                     {mesh.material.base_color_factor.r, mesh.material.base_color_factor.g,
@@ -200,7 +240,9 @@ nlohmann::json scene_info(const Scene& scene, const Diagnostics& diagnostics,
         report.vertices_over_limit, kMaxInfluences, kMaxInfluences, report.dropped_influences));
   info["matrix_tracks"] = {{"count", report.matrix_tracks},
                            {"assimp_wrong", report.matrix_tracks_assimp_wrong},
-                           {"assimp_max_error", report.matrix_tracks_assimp_error}};
+                           {"assimp_max_error", report.matrix_tracks_assimp_error},
+                           {"elementwise_joints", report.elementwise_matrix_joints.size()},
+                           {"elementwise_joint_names", report.elementwise_matrix_joints}};
   if (report.matrix_tracks_assimp_wrong)
     warnings.push_back(fmt::format(
         "{} of {} matrix-animated joints: Assimp's decomposed keys differ from the file's "
@@ -233,6 +275,21 @@ std::string format_scene_info(const nlohmann::json& info) {
                      m["first_vertex"].get<size_t>() + m["vertices"].get<size_t>() -
                          (m["vertices"].get<size_t>() ? 1 : 0),
                      m["vertices"].get<size_t>(), m["triangles"].get<size_t>(), skinning));
+    const auto& targets = m["morph_targets"];
+    if (!targets.empty()) {
+      std::string names;
+      size_t animated = 0;
+      for (const auto& t : targets) {
+        if (names.size() < 200)
+          names += fmt::format("{}{}{}", names.empty() ? "" : ", ", t["name"].get<std::string>(),
+                               t["animated"].get<bool>()            ? " (animated)"
+                               : t["keyed_in_clips"].get<int>() > 0 ? " (keyed, constant)"
+                                                                    : "");
+        animated += t["animated"].get<bool>();
+      }
+      if (names.size() >= 200) names += ", ...";
+      line(fmt::format("      {} morph targets, {} animated: {}", targets.size(), animated, names));
+    }
   }
   for (const auto& s : info["skins"]) {
     line("");

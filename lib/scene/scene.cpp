@@ -19,7 +19,14 @@ namespace {
 
 size_t values_per_key(const Channel& channel) {
   if (channel.path == ChannelPath::kMatrix) return 4;
+  if (channel.path == ChannelPath::kWeights) return 0;  // held in Channel::weights
   return channel.interpolation == Interpolation::kCubicSpline ? 3 : 1;
+}
+
+size_t weights_per_key(const Channel& channel) {
+  if (channel.path != ChannelPath::kWeights) return 0;
+  return static_cast<size_t>(channel.targets) *
+         (channel.interpolation == Interpolation::kCubicSpline ? 3 : 1);
 }
 
 }  // namespace
@@ -61,6 +68,10 @@ void validate_scene(const Scene& scene) {
              fmt::format("mesh '{}' index {} is out of range ({} vertices)", mesh.name, index, n));
     if (mesh.node < -1 || mesh.node >= node_count)
       fail(scene, fmt::format("mesh '{}' node is out of range", mesh.name));
+    for (size_t t = 0; t < mesh.targets.size(); ++t) {
+      check_size(mesh.targets[t].position_deltas.size(), "position deltas in a morph target");
+      check_size(mesh.targets[t].normal_deltas.size(), "normal deltas in a morph target");
+    }
     if (mesh.skinned()) {
       if (mesh.skin >= static_cast<int>(scene.skins.size()))
         fail(scene, fmt::format("mesh '{}' refers to a missing skin {}", mesh.name, mesh.skin));
@@ -81,6 +92,10 @@ void validate_scene(const Scene& scene) {
       if (channel.values.size() != channel.times.size() * values_per_key(channel))
         fail(scene, fmt::format("clip '{}' channel on node {} has {} values for {} keys", clip.name,
                                 channel.node, channel.values.size(), channel.times.size()));
+      if (channel.weights.size() != channel.times.size() * weights_per_key(channel))
+        fail(scene,
+             fmt::format("clip '{}' weights channel on node {} has {} weights for {} keys",
+                         clip.name, channel.node, channel.weights.size(), channel.times.size()));
       for (size_t k = 1; k < channel.times.size(); ++k)
         if (!(channel.times[k] > channel.times[k - 1]))
           fail(scene, fmt::format("clip '{}' channel on node {} has key times that do not increase",

@@ -37,6 +37,9 @@ struct Node {
   int parent = -1;  // index into Scene::nodes, -1 for a root; always < this node's index
   std::vector<int> children;
   LocalTransform rest;
+  // Rest morph target weights of the meshes this node instances: glTF node.weights, else
+  // mesh.weights; empty means all zero. Animated by kWeights channels.
+  std::vector<float> weights;
 };
 
 struct Skin {
@@ -62,6 +65,14 @@ struct Material {
   int base_color_uv_set = 0;
 };
 
+// A morph target (blend shape): per-vertex offsets in the mesh's own space, added with the
+// target's weight before skinning (SPEC.md "Morph targets").
+struct MorphTarget {
+  std::string name;                        // glTF mesh.extras.targetNames, else "target_<i>"
+  std::vector<glm::vec3> position_deltas;  // empty (no offset) or one per position
+  std::vector<glm::vec3> normal_deltas;    // empty (no offset) or one per position
+};
+
 // One drawable triangle mesh (a glTF primitive, an Assimp mesh). Skinned when skin >= 0.
 struct Mesh {
   std::string name;
@@ -79,13 +90,17 @@ struct Mesh {
   std::vector<std::array<std::uint16_t, kMaxInfluences>> joints;  // indices into Skin::joints
   std::vector<std::array<float, kMaxInfluences>> weights;
 
+  // Morph targets, weighted by the node's weights (Node::weights, animated per pose).
+  std::vector<MorphTarget> targets;
+
   Material material;
   bool skinned() const { return skin >= 0; }
 };
 
-// kMatrix replaces the whole local transform (COLLADA <matrix> channels, sampled element-wise as
-// COLLADA's LINEAR sampler defines); glTF never uses it.
-enum class ChannelPath { kTranslation, kRotation, kScale, kMatrix };
+// kMatrix replaces the whole local transform: COLLADA <matrix> keys that have no TRS form, sampled
+// element-wise (the others are split into TRS channels on import); glTF never uses it.
+// kWeights animates a node's morph target weights (Channel::weights, not Channel::values).
+enum class ChannelPath { kTranslation, kRotation, kScale, kMatrix, kWeights };
 enum class Interpolation { kStep, kLinear, kCubicSpline };
 // What a channel does outside its keys. glTF (and SPEC.md) always hold the end keys; Assimp
 // channels may ask to extrapolate or repeat (aiNodeAnim::mPreState / mPostState).
@@ -101,13 +116,17 @@ struct Channel {
   // values, its columns. kCubicSpline holds three values per key in glTF order: in-tangent,
   // value, out-tangent.
   std::vector<glm::vec4> values;
+  // kWeights only: `targets` weights per value, as glTF lays them out: per key one value
+  // (STEP, LINEAR) or, for kCubicSpline, all in-tangents, then all values, then all out-tangents.
+  int targets = 0;
+  std::vector<float> weights;
   Extrapolation before = Extrapolation::kHold;  // for t < times.front()
   Extrapolation after = Extrapolation::kHold;   // for t > times.back()
 };
 
 struct Clip {
   std::string name;
-  float duration = 0.0f;  // seconds: the last key time over all channels
+  float duration = 0.0f;  // seconds: the last key time over all channels, weights included
   std::vector<Channel> channels;
 };
 
@@ -122,6 +141,9 @@ struct ImportReport {
   int matrix_tracks = 0;
   int matrix_tracks_assimp_wrong = 0;
   double matrix_tracks_assimp_error = 0.0;
+  // Joints whose matrix keys have no TRS form (shear, projection): interpolated element-wise
+  // instead of decomposed (anim/matrix_keys.h). Each was warned about once.
+  std::vector<std::string> elementwise_matrix_joints;
 };
 
 // A camera of the asset, attached to a node that looks down its local -Z with +Y up.

@@ -1,10 +1,16 @@
 #include "skin/gpu_skinner.h"
 
 #include <stdexcept>
+#include <utility>
 
+#include <fmt/format.h>
+
+#include "anim/dual_quaternion.h"
 #include "anim/pose.h"
+#include "core/error.h"
 #include "gl/gl_context.h"
 #include "gl/shader_source.h"
+#include "skin/morph.h"
 #include "skin/skin_weights.h"
 
 namespace skinbake {
@@ -38,24 +44,58 @@ gl::Program link_bake_program() {
       "bake_skin");
 }
 
-// Appends one joint's 7 texels: the skin matrix's columns, then its normal matrix's columns.
-void append_joint(std::vector<float>& texels, const glm::dmat4& skin) {
-  const glm::dmat3 normal = glm::transpose(glm::inverse(glm::dmat3(skin)));
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) texels.push_back(static_cast<float>(skin[c][r]));
+void append_columns(std::vector<float>& texels, const glm::dmat3& m) {
   for (int c = 0; c < 3; ++c) {
-    for (int r = 0; r < 3; ++r) texels.push_back(static_cast<float>(normal[c][r]));
+    for (int r = 0; r < 3; ++r) texels.push_back(static_cast<float>(m[c][r]));
     texels.push_back(0.0f);
   }
 }
 
+// Appends one joint's 7 texels (shaders/skinning.glsl). Linear: the skin matrix's columns, then
+// its normal matrix's columns. Dual quaternion: the real and dual parts, then the stretch.
+void append_joint(std::vector<float>& texels, const glm::dmat4& skin, SkinningMethod method) {
+  if (method == SkinningMethod::kDualQuaternion) {
+    const DqJoint joint = dq_joint(skin);
+    for (const glm::dquat& q : {joint.rigid.real, joint.rigid.dual})
+      for (double v : {q.x, q.y, q.z, q.w}) texels.push_back(static_cast<float>(v));
+    append_columns(texels, joint.stretch);
+    return;
+  }
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) texels.push_back(static_cast<float>(skin[c][r]));
+  append_columns(texels, glm::transpose(glm::inverse(glm::dmat3(skin))));
+}
+
+// A mesh's morph deltas as the shader reads them: per target, per vertex, position then normal.
+std::vector<glm::vec4> morph_texels(const Mesh& mesh) {
+  const size_t n = mesh.positions.size();
+  std::vector<glm::vec4> texels(mesh.targets.size() * n * 2, glm::vec4(0.0f));
+  for (size_t t = 0; t < mesh.targets.size(); ++t) {
+    const MorphTarget& target = mesh.targets[t];
+    for (size_t v = 0; v < target.position_deltas.size(); ++v)
+      texels[(t * n + v) * 2] = glm::vec4(target.position_deltas[v], 0.0f);
+    for (size_t v = 0; v < target.normal_deltas.size(); ++v)
+      texels[(t * n + v) * 2 + 1] = glm::vec4(target.normal_deltas[v], 0.0f);
+  }
+  return texels;
+}
+
 }  // namespace
 
-GpuSkinner::GpuSkinner(const Scene& scene, std::vector<int> meshes) : scene_(scene) {
+GpuSkinner::GpuSkinner(const Scene& scene, std::vector<int> meshes, SkinningMethod method)
+    : scene_(scene), method_(method) {
   program_ = link_bake_program();
   joint_base_uniform_ = glGetUniformLocation(program_.id(), "u_joint_base");
+  morph_first_uniform_ = glGetUniformLocation(program_.id(), "u_morph_first");
+  morph_count_uniform_ = glGetUniformLocation(program_.id(), "u_morph_count");
+  morph_vertices_uniform_ = glGetUniformLocation(program_.id(), "u_morph_vertices");
   glUseProgram(program_.id());
   glUniform1i(glGetUniformLocation(program_.id(), "u_joints"), 0);
+  glUniform1i(glGetUniformLocation(program_.id(), "u_morph_deltas"), 1);
+  glUniform1i(glGetUniformLocation(program_.id(), "u_skinning"),
+              method == SkinningMethod::kDualQuaternion ? 1 : 0);
+  GLint max_texels = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &max_texels);
 
   // Palette layout: every skin a selected mesh uses, then one entry per rigid mesh.
   skin_base_.assign(scene.skins.size(), -1);
@@ -115,15 +155,34 @@ GpuSkinner::GpuSkinner(const Scene& scene, std::vector<int> meshes) : scene_(sce
     glVertexAttribPointer(kWeights1, 4, GL_FLOAT, GL_FALSE, 32, reinterpret_cast<const void*>(16));
     glEnableVertexAttribArray(kWeights0);
     glEnableVertexAttribArray(kWeights1);
+    if (!mesh.targets.empty()) {
+      const std::vector<glm::vec4> deltas = morph_texels(mesh);
+      if (deltas.size() > static_cast<size_t>(max_texels))
+        throw InputError(fmt::format(
+            "{}: mesh '{}' has {} morph targets of {} vertices, more than this GL's buffer "
+            "textures hold ({} texels)",
+            scene.source, mesh.name, mesh.targets.size(), b.vertices, max_texels));
+      b.morph_deltas = gl::make_buffer();
+      glBindBuffer(GL_TEXTURE_BUFFER, b.morph_deltas.id());
+      glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(deltas.size() * sizeof(glm::vec4)),
+                   deltas.data(), GL_STATIC_DRAW);
+      b.morph_texture = gl::make_texture();
+      glBindTexture(GL_TEXTURE_BUFFER, b.morph_texture.id());
+      glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, b.morph_deltas.id());
+    }
     meshes_.push_back(std::move(b));
   }
   glBindVertexArray(0);
 
+  // Per frame: the palette, then every target of every mesh at most (the active lists).
+  size_t palette_texels = static_cast<size_t>(palette_size_) * 7;
+  for (int m : meshes) palette_texels += scene.meshes[m].targets.size();
   for (Slot& slot : slots_) {
     slot.joint_data = gl::make_buffer();
     glBindBuffer(GL_TEXTURE_BUFFER, slot.joint_data.id());
-    glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(std::max(palette_size_, 1)) * 7 * 16,
-                 nullptr, GL_STREAM_DRAW);
+    glBufferData(GL_TEXTURE_BUFFER,
+                 static_cast<GLsizeiptr>(std::max<size_t>(palette_texels, 1) * 16), nullptr,
+                 GL_STREAM_DRAW);
     slot.joint_texture = gl::make_texture();
     glBindTexture(GL_TEXTURE_BUFFER, slot.joint_texture.id());
     glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, slot.joint_data.id());
@@ -157,12 +216,25 @@ void GpuSkinner::submit(const Pose& pose) {
   texels_.clear();
   for (size_t s = 0; s < scene_.skins.size(); ++s) {
     if (skin_base_[s] < 0) continue;
-    for (const glm::dmat4& m : skin_matrices(scene_.skins[s], globals)) append_joint(texels_, m);
+    for (const glm::dmat4& m : skin_matrices(scene_.skins[s], globals))
+      append_joint(texels_, m, method_);
   }
   for (const MeshBuffers& b : meshes_) {
     const Mesh& mesh = scene_.meshes[b.mesh];
     if (!mesh.skinned())
-      append_joint(texels_, mesh.node >= 0 ? globals[mesh.node] : glm::dmat4(1.0));
+      append_joint(texels_, mesh.node >= 0 ? globals[mesh.node] : glm::dmat4(1.0), method_);
+  }
+  // The targets with a non-zero weight, per mesh: (index, weight) texels after the palette.
+  morph_lists_.clear();
+  for (const MeshBuffers& b : meshes_) {
+    const Mesh& mesh = scene_.meshes[b.mesh];
+    const int first = static_cast<int>(texels_.size() / 4);
+    const std::vector<double> weights = mesh_morph_weights(mesh, pose);
+    for (size_t t = 0; t < weights.size(); ++t)
+      if (weights[t] != 0.0)
+        texels_.insert(texels_.end(),
+                       {static_cast<float>(t), static_cast<float>(weights[t]), 0.0f, 0.0f});
+    morph_lists_.emplace_back(first, static_cast<int>(texels_.size() / 4) - first);
   }
   glBindBuffer(GL_TEXTURE_BUFFER, slot.joint_data.id());
   glBufferSubData(GL_TEXTURE_BUFFER, 0, static_cast<GLsizeiptr>(texels_.size() * sizeof(float)),
@@ -173,9 +245,16 @@ void GpuSkinner::submit(const Pose& pose) {
   glBindTexture(GL_TEXTURE_BUFFER, slot.joint_texture.id());
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer_.id());
   glEnable(GL_RASTERIZER_DISCARD);
-  for (const MeshBuffers& b : meshes_) {
+  for (size_t i = 0; i < meshes_.size(); ++i) {
+    const MeshBuffers& b = meshes_[i];
     if (b.vertices == 0) continue;
     glUniform1i(joint_base_uniform_, b.joint_base);
+    glUniform1i(morph_first_uniform_, morph_lists_[i].first);
+    glUniform1i(morph_count_uniform_, morph_lists_[i].second);
+    glUniform1i(morph_vertices_uniform_, static_cast<GLint>(b.vertices));
+    glActiveTexture(GL_TEXTURE1);
+    glBindTexture(GL_TEXTURE_BUFFER, b.morph_texture.id());
+    glActiveTexture(GL_TEXTURE0);
     glBindVertexArray(b.vao.id());
     if (!b.has_normals) glVertexAttrib3f(kNormal, 0.0f, 0.0f, 0.0f);
     const auto offset = static_cast<GLintptr>(b.first_vertex * 12),

@@ -1,7 +1,9 @@
-// GPU linear blend skinning through transform feedback: the same math as the CPU reference
-// (shaders/skinning.glsl), for a set of meshes, with two frames in flight so that reading frame
-// k back overlaps skinning frame k + 1. Static vertex data are uploaded once; per frame only the
-// joint matrices (7 RGBA32F texels per joint, in a buffer texture: no fixed joint limit) move.
+// GPU skinning through transform feedback: the same math as the CPU reference (morph targets,
+// then linear blend or dual-quaternion skinning; shaders/skinning.glsl), for a set of meshes,
+// with two frames in flight so that reading frame k back overlaps skinning frame k + 1. Static
+// vertex data (morph deltas included, in a buffer texture: no fixed target limit) are uploaded
+// once; per frame only the joint data (7 RGBA32F texels per joint, in a buffer texture: no fixed
+// joint limit) and the list of targets with a non-zero weight move.
 #pragma once
 
 #include <array>
@@ -12,6 +14,7 @@
 #include "anim/sampler.h"
 #include "gl/gl_objects.h"
 #include "scene/scene.h"
+#include "skin/skinning_method.h"
 
 namespace skinbake {
 
@@ -22,7 +25,8 @@ class GpuSkinner {
   // Uploads `meshes` (indices into scene.meshes, in output order); rigid meshes are moved by
   // their node's world matrix. A GL context must be current and outlive the skinner; `scene`
   // must outlive it too.
-  GpuSkinner(const Scene& scene, std::vector<int> meshes);
+  GpuSkinner(const Scene& scene, std::vector<int> meshes,
+             SkinningMethod method = SkinningMethod::kLinear);
 
   size_t vertex_count() const { return total_vertices_; }
   int in_flight() const { return in_flight_; }
@@ -53,6 +57,8 @@ class GpuSkinner {
     bool has_normals = false;
     gl::VertexArray vao;
     gl::Buffer positions, normals, joints, weights;
+    gl::Buffer morph_deltas;  // 2 RGBA32F texels per vertex and target (shaders/skinning.glsl)
+    gl::Texture morph_texture;
   };
   struct Slot {
     gl::Buffer joint_data;
@@ -62,6 +68,7 @@ class GpuSkinner {
   };
 
   const Scene& scene_;
+  SkinningMethod method_;
   std::vector<MeshBuffers> meshes_;
   std::vector<int> skin_base_;  // palette base per skin, -1 when no selected mesh uses it
   int palette_size_ = 0;        // joints in the per-frame palette
@@ -71,10 +78,12 @@ class GpuSkinner {
   // error even with rasterization discarded: a 1x1 target stands in.
   gl::Framebuffer framebuffer_;
   gl::Renderbuffer colour_;
-  GLint joint_base_uniform_ = -1;
+  GLint joint_base_uniform_ = -1, morph_first_uniform_ = -1, morph_count_uniform_ = -1,
+        morph_vertices_uniform_ = -1;
   std::array<Slot, kFramesInFlight> slots_;
   int next_slot_ = 0, in_flight_ = 0;
-  std::vector<float> texels_;  // staging for the per-frame palette
+  std::vector<float> texels_;                     // staging for the per-frame palette
+  std::vector<std::pair<int, int>> morph_lists_;  // per mesh: first texel, count of active targets
 };
 
 }  // namespace skinbake

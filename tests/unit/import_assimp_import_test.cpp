@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
+#include "anim/pose.h"
 #include "anim/sampler.h"
 #include "gltf_builder.h"
 #include "import/gltf_import.h"
@@ -71,17 +72,54 @@ TEST(AssimpImport, HandRigSkinsToHandComputedPositions) {
   for (int v = 0; v < 4; ++v) expect_vec3(p[v], kAtBind[v]);
 }
 
-TEST(AssimpImport, MatrixKeysInterpolateElementWiseAsColladaDefines) {
-  // t = 0.5: COLLADA's LINEAR sampler averages the root matrices element by element:
-  // xy block [[0.5,-0.5],[0.5,0.5]], translation (100,0,25); upper scale x 1.5.
-  //  v0: (10,0,0) -> (15,0,0) -> (15,0,100) -> (7.5,7.5,100) -> (107.5,7.5,125)
-  //  v3: (-10,0,0) -> (-15,0,0) -> (-15,0,100) -> (-7.5,-7.5,100) -> (92.5,-7.5,125)
-  // (Assimp's decomposed keys would slerp instead and give (110.6, 10.6, 125) for v0.)
+TEST(AssimpImport, MatrixKeysAreDecomposedAndSlerpedKeepingTheRadius) {
+  // The root's keys are 90 degrees apart (identity -> Rz90, translation (100,0,0) -> (100,0,50));
+  // upper's scale x goes 1 -> 2. At t = 0.5 the parts are interpolated as glTF's: root T(100,0,25)
+  // Rz45, upper scale x 1.5 (element-wise averaging would give a shrunken xy block
+  // [[0.5,-0.5],[0.5,0.5]] and put v0 at (107.5,7.5,125), 10.6 instead of 15 from the axis).
+  //  v0: (10,0,0) -> (15,0,0) -> (15,0,100) -> Rz45 (10.6066,10.6066,100) -> (110.6066,10.6066,125)
+  //  v3: (-10,0,0) -> (-15,0,0) -> (-15,0,100) -> (-10.6066,-10.6066,100) -> (89.3934,-10.6066,125)
   Diagnostics diagnostics;
   const Scene scene = import_assimp(test::collada_rig().string(), diagnostics);
+  EXPECT_TRUE(scene.report.elementwise_matrix_joints.empty());
   const std::vector<glm::vec3> p = skinned_at(scene, 0.5);
-  expect_vec3(p[0], {1.075, 1.25, -0.075});
-  expect_vec3(p[3], {0.925, 1.25, 0.075});
+  const double h = 0.106066017;
+  expect_vec3(p[0], {1.0 + h, 1.25, -h});
+  expect_vec3(p[3], {1.0 - h, 1.25, h});
+  // The radius about the root's axis (100, y, .) is kept: 15 cm, as at the keys.
+  EXPECT_NEAR(std::hypot(p[0].x - 1.0, p[0].z), 0.15, 1e-6);
+  EXPECT_NEAR(std::hypot(p[3].x - 1.0, p[3].z), 0.15, 1e-6);
+}
+
+TEST(AssimpImport, NonUniformScaleAndMirrorKeysKeepTheirPartsBetweenKeys) {
+  // upper's second key becomes S(2,3,-1): a non-uniform scale with a negative determinant. The
+  // decomposition folds the mirror into one scale axis, so at t = 0.5 the scale is exactly the
+  // average of the keys' parts, with no rotation creeping in. Checked on upper's local matrix.
+  test::TempDir dir;
+  std::string text = test::read_file(test::collada_rig());
+  const std::string key = "2 0 0 0 0 1 0 0 0 0 1 100 0 0 0 1";
+  const size_t at = text.find(key);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, key.size(), "2 0 0 0 0 3 0 0 0 0 -1 100 0 0 0 1");
+  std::ofstream(dir / "scaled.dae") << text;
+  Diagnostics diagnostics;
+  const Scene scene = import_assimp((dir / "scaled.dae").string(), diagnostics);
+  EXPECT_TRUE(scene.report.elementwise_matrix_joints.empty());
+  int upper = -1;
+  for (size_t n = 0; n < scene.nodes.size(); ++n)
+    if (scene.nodes[n].name == "upper") upper = static_cast<int>(n);
+  ASSERT_GE(upper, 0);
+  for (double t : {0.0, 0.25, 0.5, 1.0}) {
+    const glm::dmat4 m = local_matrix(sample_clip(scene, scene.clips[0], t)[upper]);
+    // At the keys the file's matrix; between them scale (1 + t, 1 + 2t, 1 - 2t), the mirrored
+    // axis moving linearly like the others, and no rotation.
+    const glm::dmat4 key0(1.0), key1 = glm::scale(glm::dmat4(1.0), glm::dvec3(2, 3, -1));
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r)
+        EXPECT_NEAR(m[c][r], (1 - t) * key0[c][r] + t * key1[c][r], 1e-6)
+            << "t " << t << " element " << c << r;
+    EXPECT_NEAR(m[3][2], 100.0, 1e-4);
+  }
 }
 
 TEST(AssimpImport, WrongAssimpDecompositionIsDetectedAndBypassed) {
@@ -103,6 +141,18 @@ TEST(AssimpImport, WrongAssimpDecompositionIsDetectedAndBypassed) {
   // v0 at t = 1: upper-local (10,0,0) -> sheared (14.142, 7.071, 100) -> root Rz90
   // (-7.071, 14.142, 100) -> (92.929, 14.142, 150).
   expect_vec3(skinned_at(scene, 1.0)[0], {0.929289, 1.5, -0.141421});
+  // No TRS exists for it: upper is interpolated element-wise, named once in a warning.
+  ASSERT_EQ(scene.report.elementwise_matrix_joints, std::vector<std::string>{"upper"});
+  int warned = 0;
+  for (const std::string& w : diagnostics.warnings)
+    warned +=
+        w.find("'upper'") != std::string::npos && w.find("element by element") != std::string::npos;
+  EXPECT_EQ(warned, 1);
+  // t = 0.5: upper's block is the average of I and the sheared key, rows (1.2071, -0.7071),
+  // (0.3536, 0.8536); the root is decomposed, T(100,0,25) Rz45.
+  //  v0: (10,0,0) -> (12.071, 3.536, 0) -> (12.071, 3.536, 100) -> Rz45 (6.036, 11.036, 100)
+  //      -> (106.036, 11.036, 125)
+  expect_vec3(skinned_at(scene, 0.5)[0], {1.060355, 1.25, -0.110355});
 }
 
 // The same rig written as glTF (Y up, metres, TRS animation): root at (1,0,0) turning about +Y

@@ -357,8 +357,10 @@ TEST(GltfImport, SeveralPrimitivesSkinsAndTheDefaultScene) {
   expect_vec3(v[0].positions[0], {1, 1, 0});
   expect_vec3(v[1].positions[0], {2, 1, 0});
   expect_vec3(v[2].positions[0], {3, 0, 1});
-  ASSERT_EQ(diagnostics.warnings.size(), 1u);
-  EXPECT_NE(diagnostics.warnings[0].find("morph targets"), std::string::npos);
+  // The morph target is read (its deltas equal the positions), at weight 0: no effect.
+  ASSERT_EQ(scene.meshes[1].targets.size(), 1u);
+  EXPECT_EQ(scene.meshes[1].targets[0].position_deltas[0], glm::vec3(2, 0, 0));
+  EXPECT_TRUE(diagnostics.warnings.empty());
 }
 
 TEST(GltfImport, BaseColourTexturesStayEncodedAndMissingOnesWarn) {

@@ -5,6 +5,7 @@
 #include <regex>
 #include <set>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "anim/frame_range.h"
@@ -146,6 +147,54 @@ TEST(SharedColladaAssets, RestAndFirstFrameAgainstTheStoredMesh) {
     EXPECT_EQ(first <= 1e-5, first_frame_at_bind.count(file.filename().string()) > 0)
         << "first frame (t = " << first_key << ") off by " << first;
   }
+}
+
+}  // namespace
+}  // namespace skinbake
+
+namespace skinbake {
+namespace {
+
+// Largest distance, over the frames at 30 fps, between a COLLADA asset and its glTF twin, as a
+// fraction of the glTF frame's bounding-box diagonal. Vertex orders differ (Assimp merges
+// vertices), so each COLLADA vertex is paired with the nearest glTF vertex at frame 0.
+double twin_distance(const std::string& dae, const std::string& gltf) {
+  Diagnostics diagnostics;
+  const Scene a = load_scene(dae, diagnostics), b = load_scene(gltf, diagnostics);
+  const FrameRange range = frame_range(b.clips.at(0).duration, 30.0, "");
+  auto posed = [&](const Scene& scene, int frame) {
+    return cpu_pose_meshes(scene, sample_clip(scene, scene.clips.at(0), range.time(frame)))
+        .at(0)
+        .positions;
+  };
+  const std::vector<glm::vec3> a0 = posed(a, 0), b0 = posed(b, 0);
+  std::vector<size_t> pair(a0.size());
+  for (size_t i = 0; i < a0.size(); ++i) {
+    double best = INFINITY;
+    for (size_t j = 0; j < b0.size(); ++j)
+      if (const double d = glm::distance(a0[i], b0[j]); d < best) best = d, pair[i] = j;
+  }
+  double worst = 0.0;
+  for (int frame = range.first; frame <= range.last; ++frame) {
+    const std::vector<glm::vec3> pa = posed(a, frame), pb = posed(b, frame);
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const glm::vec3& p : pb) lo = glm::min(lo, p), hi = glm::max(hi, p);
+    const double diagonal = glm::distance(lo, hi);
+    for (size_t i = 0; i < pa.size(); ++i)
+      worst = std::max(worst, glm::distance(glm::dvec3(pa[i]), glm::dvec3(pb[pair[i]])) / diagonal);
+  }
+  return worst;
+}
+
+TEST(SharedColladaAssets, RiggedSimpleEqualsItsGltfTwinOnEveryFrame) {
+  // Matrix keys at 0.042, 1.042 and 2.083 s: element-wise interpolation was 2.1e-2 of the
+  // diagonal off half-way between them; decomposed keys agree with the glTF's TRS keys.
+  SKIP_WITHOUT_SHARED_ASSETS();
+  const auto dir = test::shared_assets();
+  const double distance = twin_distance((dir / "collada/RiggedSimple/RiggedSimple.dae").string(),
+                                        (dir / "gltf/RiggedSimple/RiggedSimple.gltf").string());
+  RecordProperty("max_distance_over_diagonal", fmt::format("{:.3g}", distance));
+  EXPECT_LE(distance, 1e-5);
 }
 
 }  // namespace
