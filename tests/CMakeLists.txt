@@ -4,7 +4,7 @@ include(GoogleTest)
 set(SKINBAKE_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
     "Third-party test assets (tests that need them skip when the folder is absent)")
 
-add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp)
+add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp support/morph_assets.cpp)
 target_include_directories(skinbake_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(skinbake_test_support PUBLIC
   SKINBAKE_SHARED_ASSETS="${SKINBAKE_SHARED_ASSETS}"
@@ -26,10 +26,12 @@ set(UNIT_TESTS
   unit/import_shared_collada_assets_test.cpp
   unit/import_shared_gltf_assets_test.cpp
   unit/anim_sampler_test.cpp
+  unit/anim_polar_decomposition_test.cpp
   unit/anim_pose_test.cpp
   unit/anim_frame_range_test.cpp
   unit/skin_skin_weights_test.cpp
   unit/skin_cpu_skinner_test.cpp
+  unit/skin_morph_test.cpp
   unit/skin_gpu_skinner_test.cpp
   unit/gl_shader_source_test.cpp
   unit/image_image_io_test.cpp

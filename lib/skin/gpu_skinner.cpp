@@ -59,6 +59,7 @@ void append_joint(std::vector<float>& texels, const glm::dmat4& skin, SkinningMe
     for (const glm::dquat& q : {joint.rigid.real, joint.rigid.dual})
       for (double v : {q.x, q.y, q.z, q.w}) texels.push_back(static_cast<float>(v));
     append_columns(texels, joint.stretch);
+    texels.insert(texels.end(), 8, 0.0f);  // 5 texels used: pad to the shared 7
     return;
   }
   for (int c = 0; c < 4; ++c)

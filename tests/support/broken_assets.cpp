@@ -87,6 +87,23 @@ void poke_float(GltfBuilder& b, int accessor, size_t element, float value) {
               &value, sizeof(float));
 }
 
+// The valid rig with one morph target (POSITION deltas) whose weight a clip animates 0 -> 1.
+// `deltas` and `weights` (per key, one target) let a case break one of them.
+GltfBuilder morph_rig(const std::vector<glm::vec3>& deltas, const std::vector<float>& weights) {
+  GltfBuilder b = valid_rig();
+  b.model.meshes[0].primitives[0].targets.push_back({{"POSITION", b.add_vec3(deltas)}});
+  tinygltf::AnimationSampler sampler;
+  sampler.input = b.add_floats({0.0f, 1.0f});
+  sampler.output = b.add_floats(weights);
+  b.model.animations[0].samplers.push_back(sampler);
+  tinygltf::AnimationChannel channel;
+  channel.sampler = 1;
+  channel.target_node = 2;  // the skinned mesh's node
+  channel.target_path = "weights";
+  b.model.animations[0].channels.push_back(channel);
+  return b;
+}
+
 // Writes tests/data/three_joint_rig.dae with one exact piece of text replaced.
 void write_collada_edit(const std::filesystem::path& path, const std::string& from,
                         const std::string& to) {
@@ -109,6 +126,22 @@ void write_valid_rig(const std::filesystem::path& path, bool binary) {
 std::vector<BrokenAsset> broken_assets() {
   return {
       {"MissingFile", "missing.gltf", [](const std::filesystem::path&) {}, "no such file"},
+      {"MorphTargetCountDiffers", "morph_count.gltf",
+       [](const std::filesystem::path& p) {
+         morph_rig({{0, 1, 0}, {0, 1, 0}}, {0.0f, 1.0f}).write(p.string());
+       },
+       "(POSITION of morph target 0 of mesh 0 ('rig') primitive 0): 2 elements for 3 positions"},
+      {"MorphWeightsOutputLength", "morph_weights.gltf",
+       [](const std::filesystem::path& p) {
+         morph_rig({{0, 1, 0}, {0, 1, 0}, {0, 1, 0}}, {0.0f, 0.5f, 1.0f}).write(p.string());
+       },
+       "3 weights for 2 keys x 1 morph targets (expected 2)"},
+      {"MorphDeltaNaN", "morph_nan.gltf",
+       [](const std::filesystem::path& p) {
+         const float nan = std::numeric_limits<float>::quiet_NaN();
+         morph_rig({{0, 1, 0}, {0, nan, 0}, {0, 1, 0}}, {0.0f, 1.0f}).write(p.string());
+       },
+       "(POSITION of morph target 0 of mesh 0 ('rig') primitive 0): element 1 is not finite"},
       {"NotGltf", "notes.gltf",
        [](const std::filesystem::path& p) { write_text(p, "these are my notes\n"); },
        "not a readable glTF file"},

@@ -24,6 +24,59 @@ nlohmann::json read_gltf_json(const std::filesystem::path& path) {
   return nlohmann::json::parse(bytes.begin(), bytes.end());
 }
 
+namespace {
+
+std::vector<char> file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+std::uint32_t u32_at(const std::vector<char>& bytes, size_t offset) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, bytes.data() + offset, 4);
+  return v;
+}
+
+}  // namespace
+
+void write_edited_glb(const std::filesystem::path& from, const std::filesystem::path& to,
+                      const std::function<void(nlohmann::json&)>& edit) {
+  const std::vector<char> bytes = file_bytes(from);
+  const std::uint32_t json_length = u32_at(bytes, 12);
+  nlohmann::json j = nlohmann::json::parse(bytes.begin() + 20, bytes.begin() + 20 + json_length);
+  edit(j);
+  std::string text = j.dump();
+  while (text.size() % 4) text += ' ';  // chunks stay 4-byte aligned
+  const std::vector<char> rest(bytes.begin() + 20 + json_length, bytes.end());
+  const std::uint32_t total = static_cast<std::uint32_t>(20 + text.size() + rest.size());
+  const std::uint32_t length = static_cast<std::uint32_t>(text.size());
+  std::ofstream out(to, std::ios::binary);
+  out.write(bytes.data(), 8);  // magic, version
+  out.write(reinterpret_cast<const char*>(&total), 4);
+  out.write(reinterpret_cast<const char*>(&length), 4);
+  out.write("JSON", 4);
+  out << text;
+  out.write(rest.data(), static_cast<std::streamsize>(rest.size()));
+}
+
+std::vector<std::array<float, 3>> read_glb_vec3(const std::filesystem::path& path, int accessor) {
+  const std::vector<char> bytes = file_bytes(path);
+  const std::uint32_t json_length = u32_at(bytes, 12);
+  const nlohmann::json j =
+      nlohmann::json::parse(bytes.begin() + 20, bytes.begin() + 20 + json_length);
+  const size_t bin = 20 + json_length + 8;  // the BIN chunk's data
+  const auto& a = j.at("accessors").at(accessor);
+  if (a.value("componentType", 0) != 5126 || a.value("type", "") != "VEC3" || a.contains("sparse"))
+    throw std::runtime_error("read_glb_vec3: not a plain float VEC3 accessor");
+  const auto& view = j.at("bufferViews").at(a.at("bufferView").get<int>());
+  const size_t stride = view.value("byteStride", 12);
+  const size_t start = bin + view.value("byteOffset", 0) + a.value("byteOffset", 0);
+  std::vector<std::array<float, 3>> out(a.at("count").get<size_t>());
+  for (size_t i = 0; i < out.size(); ++i)
+    std::memcpy(out[i].data(), bytes.data() + start + i * stride, 12);
+  return out;
+}
+
 GltfCounts count_gltf(const nlohmann::json& gltf) {
   GltfCounts counts;
   std::vector<int> roots;

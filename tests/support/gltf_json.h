@@ -2,7 +2,9 @@
 // counts taken independently from the file; and the lists of shared assets the tests walk.
 #pragma once
 
+#include <array>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +12,14 @@
 namespace skinbake::test {
 
 nlohmann::json read_gltf_json(const std::filesystem::path& path);
+
+// Copies the .glb `from` to `to` with its JSON chunk changed by `edit` (the binary chunk kept).
+void write_edited_glb(const std::filesystem::path& from, const std::filesystem::path& to,
+                      const std::function<void(nlohmann::json&)>& edit);
+
+// The float32 VEC3 elements of a non-sparse accessor of a .glb, read straight from the file's
+// binary chunk (independently of the importers).
+std::vector<std::array<float, 3>> read_glb_vec3(const std::filesystem::path& path, int accessor);
 
 // Counts from the JSON of the default scene: triangle primitives reached from its nodes, their
 // POSITION counts, the skins those nodes use (joint counts) and the number of animations.

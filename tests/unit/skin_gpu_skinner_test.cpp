@@ -4,6 +4,7 @@
 // bounding-box diagonal; unit normals within 1e-5.
 #include "skin/gpu_skinner.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -13,6 +14,8 @@
 #include "skin/cpu_skinner.h"
 #include "support/broken_assets.h"
 #include "support/gltf_json.h"
+#include "support/morph_assets.h"
+#include "support/temp_dir.h"
 #include "support/test_paths.h"
 
 namespace skinbake {
@@ -30,16 +33,16 @@ struct Worst {
 };
 
 // Compares every frame of every clip (or the rest pose) of `scene`, all meshes.
-Worst compare(const Scene& scene) {
+Worst compare(const Scene& scene, SkinningMethod method = SkinningMethod::kLinear) {
   std::vector<int> meshes;
   for (size_t m = 0; m < scene.meshes.size(); ++m) meshes.push_back(static_cast<int>(m));
-  GpuSkinner gpu(scene, meshes);
+  GpuSkinner gpu(scene, meshes, method);
   Worst worst;
   std::vector<glm::vec3> positions, normals;
   auto check = [&](const Pose& pose) {
     gpu.submit(pose);
     gpu.retrieve(positions, normals);
-    const auto cpu = cpu_pose_meshes(scene, pose);
+    const auto cpu = cpu_pose_meshes(scene, pose, method);
     glm::dvec3 lo(1e300), hi(-1e300);
     for (const auto& mesh : cpu)
       for (const auto& p : mesh.positions)
@@ -134,6 +137,45 @@ TEST_P(GpuSkinnerTest, ThousandAndTwentyFourJointsAndEightInfluences) {
   const Worst worst = compare(scene);
   EXPECT_LE(worst.position, 1e-5);
   EXPECT_LE(worst.normal, 1e-5);
+}
+
+TEST_P(GpuSkinnerTest, MorphTargetsMatchTheCpuReference) {
+  // The hand-built morph files (their values are checked by hand in skin_morph_test.cpp), under
+  // both skinning methods; the shared RobotExpressive is among assets() above.
+  const auto context = create_gl_context(GlOptions{GetParam(), -1});
+  test::TempDir dir;
+  std::vector<std::filesystem::path> files;
+  for (const char* interpolation : {"STEP", "LINEAR", "CUBICSPLINE"}) {
+    files.push_back(dir / fmt::format("triangle_{}.gltf", interpolation));
+    test::write_morph_triangle(files.back(), interpolation, {});
+  }
+  files.push_back(dir / "morph_skin.gltf");
+  test::write_morph_skin(files.back());
+  files.push_back(dir / "sparse.gltf");
+  test::write_sparse_morph(files.back());
+  files.push_back(dir / "many.gltf");
+  test::write_many_targets(files.back(), 128);
+  for (const auto& file : files)
+    for (SkinningMethod method : {SkinningMethod::kLinear, SkinningMethod::kDualQuaternion}) {
+      SCOPED_TRACE(file.string() + " " + skinning_method_name(method));
+      Diagnostics diagnostics;
+      const Scene scene = load_scene(file.string(), diagnostics);
+      const Worst worst = compare(scene, method);
+      EXPECT_LE(worst.position, 1e-5);
+      EXPECT_LE(worst.normal, 1e-5);
+    }
+}
+
+TEST_P(GpuSkinnerTest, DualQuaternionMatchesTheCpuReferenceOnEveryAssetAndFrame) {
+  const auto context = create_gl_context(GlOptions{GetParam(), -1});
+  for (const std::string& file : assets()) {
+    SCOPED_TRACE(file);
+    Diagnostics diagnostics;
+    const Scene scene = load_scene(file, diagnostics);
+    const Worst worst = compare(scene, SkinningMethod::kDualQuaternion);
+    EXPECT_LE(worst.position, 1e-5);
+    EXPECT_LE(worst.normal, 1e-5);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, GpuSkinnerTest,
