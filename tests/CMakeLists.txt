@@ -32,6 +32,7 @@ set(UNIT_TESTS
   unit/skin_skin_weights_test.cpp
   unit/skin_cpu_skinner_test.cpp
   unit/skin_morph_test.cpp
+  unit/skin_precision_test.cpp
   unit/skin_gpu_skinner_test.cpp
   unit/gl_shader_source_test.cpp
   unit/image_image_io_test.cpp

@@ -7,9 +7,11 @@
 namespace skinbake {
 namespace {
 
-// Key times are float32 while frame times k / fps are computed in double: a frame time within
-// a few float ulps of a key is that key (otherwise STEP keys on frame boundaries land one
-// frame late).
+// Key times are float32 while frame times k / fps are computed in double. For STEP keys a frame
+// time within a few float ulps of a key is that key (otherwise STEP keys on frame boundaries land
+// one frame late). Continuous interpolation needs no snapping and must not get it: real assets
+// (BrainStem) jitter their keys by a microsecond or two around the frame times, and taking the
+// key's value there skips part of fast motion (5e-6 of the diagonal on BrainStem).
 bool same_time(double t, double key) {
   return std::abs(t - key) <= 4.0 * FLT_EPSILON * std::max(1.0, std::abs(key));
 }
@@ -27,7 +29,9 @@ KeySpan locate(const Channel& channel, double t) {
   const std::vector<float>& times = channel.times;
   const size_t n = times.size();
   const double first = times.front(), last = times.back();
-  const bool before = t < first && !same_time(t, first), after = t > last && !same_time(t, last);
+  const bool snap = channel.interpolation == Interpolation::kStep;
+  auto at_key = [&](double key) { return snap ? same_time(t, key) : t == key; };
+  const bool before = t < first && !at_key(first), after = t > last && !at_key(last);
   if ((before || after) && n > 1) {
     const Extrapolation mode = before ? channel.before : channel.after;
     if (mode == Extrapolation::kLinear)
@@ -37,15 +41,15 @@ KeySpan locate(const Channel& channel, double t) {
       t = first + (t - first) - period * std::floor((t - first) / period);
     }
   }
-  if (t <= first || same_time(t, first)) return KeySpan{0, 0};
-  if (t >= last || same_time(t, last)) return KeySpan{n - 1, n - 1};
+  if (t <= first || at_key(first)) return KeySpan{0, 0};
+  if (t >= last || at_key(last)) return KeySpan{n - 1, n - 1};
   // times[k] <= t < times[k + 1]
   const size_t k = static_cast<size_t>(std::upper_bound(times.begin(), times.end(), t,
                                                         [](double a, float b) { return a < b; }) -
                                        times.begin()) -
                    1;
-  if (same_time(t, times[k])) return KeySpan{k, k};
-  if (same_time(t, times[k + 1])) return KeySpan{k + 1, k + 1};
+  if (at_key(times[k])) return KeySpan{k, k};
+  if (at_key(times[k + 1])) return KeySpan{k + 1, k + 1};
   return KeySpan{k, k + 1, (t - times[k]) / (double(times[k + 1]) - times[k])};
 }
 

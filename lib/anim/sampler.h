@@ -28,7 +28,7 @@ using Pose = std::vector<NodePose>;
 
 // Value of one channel at time t in seconds: xyz for translation/scale, a unit quaternion
 // (x, y, z, w) for rotation. Times before the first key give the first key, after the last the
-// last; a time within float32 rounding of a key time gives that key's value exactly.
+// last; for STEP keys a time within float32 rounding of a key time counts as that key.
 glm::dvec4 sample_channel(const Channel& channel, double t);
 
 // Value of a kMatrix channel at time t: element-wise linear interpolation between keys (COLLADA's

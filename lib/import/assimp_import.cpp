@@ -81,11 +81,11 @@ void Importer::import_nodes() {
     // The root carries Assimp's up-axis and unit conversion; every node keeps its exact matrix.
     const glm::mat4 m = to_glm(src->mTransformation);
     if (!finite(m)) error(fmt::format("node '{}' has a non-finite transform", node.name));
-    node.rest.matrix = m;
-    glm::vec3 skew;
-    glm::vec4 perspective;
-    glm::decompose(m, node.rest.scale, node.rest.rotation, node.rest.translation, skew,
-                   perspective);
+    node.rest.matrix = glm::dmat4(m);
+    glm::dvec3 skew;
+    glm::dvec4 perspective;
+    glm::decompose(*node.rest.matrix, node.rest.scale, node.rest.rotation, node.rest.translation,
+                   skew, perspective);
     node_by_name.emplace(node.name, index);
     for (unsigned i = 0; i < src->mNumMeshes; ++i) {
       const unsigned mesh = src->mMeshes[i];
@@ -158,12 +158,12 @@ int Importer::skin_for(const aiMesh& mesh, int mesh_index) {
   skin.joints = joints;
   skin.skeleton_root = root;
   // Rest world matrices, for joints without a bone.
-  std::vector<glm::mat4> world(scene.nodes.size());
+  std::vector<glm::dmat4> world(scene.nodes.size());
   for (size_t n = 0; n < scene.nodes.size(); ++n) {
-    const glm::mat4 local = rest_matrix(scene.nodes[n].rest);
+    const glm::dmat4 local = rest_matrix(scene.nodes[n].rest);
     world[n] = scene.nodes[n].parent >= 0 ? world[scene.nodes[n].parent] * local : local;
   }
-  for (int joint : joints) skin.inverse_bind.push_back(glm::inverse(world[joint]));
+  for (int joint : joints) skin.inverse_bind.push_back(glm::mat4(glm::inverse(world[joint])));
   for (unsigned b = 0; b < mesh.mNumBones; ++b) {
     const size_t j = b;  // bones come first
     const glm::mat4 offset = to_glm(mesh.mBones[b]->mOffsetMatrix);

@@ -152,25 +152,24 @@ void Importer::import_nodes() {
     node.name = src.name.empty() ? fmt::format("node_{}", gltf_index) : src.name;
     node.parent = parent;
     if (src.matrix.size() == 16) {
-      glm::mat4 m;
-      for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = static_cast<float>(src.matrix[i]);
+      glm::dmat4 m;
+      for (int i = 0; i < 16; ++i) glm::value_ptr(m)[i] = src.matrix[i];
       node.rest.matrix = m;
-      glm::vec3 skew;
-      glm::vec4 perspective;
+      glm::dvec3 skew;
+      glm::dvec4 perspective;
       glm::decompose(m, node.rest.scale, node.rest.rotation, node.rest.translation, skew,
                      perspective);
     } else {
       if (src.translation.size() == 3)
         node.rest.translation =
-            glm::vec3(src.translation[0], src.translation[1], src.translation[2]);
+            glm::dvec3(src.translation[0], src.translation[1], src.translation[2]);
       if (src.rotation.size() == 4)
         node.rest.rotation = glm::normalize(
-            glm::quat(static_cast<float>(src.rotation[3]), static_cast<float>(src.rotation[0]),
-                      static_cast<float>(src.rotation[1]), static_cast<float>(src.rotation[2])));
+            glm::dquat(src.rotation[3], src.rotation[0], src.rotation[1], src.rotation[2]));
       if (src.scale.size() == 3)
-        node.rest.scale = glm::vec3(src.scale[0], src.scale[1], src.scale[2]);
+        node.rest.scale = glm::dvec3(src.scale[0], src.scale[1], src.scale[2]);
     }
-    const glm::mat4 rest = rest_matrix(node.rest);
+    const glm::dmat4 rest = rest_matrix(node.rest);
     for (int c = 0; c < 4; ++c)
       for (int r = 0; r < 4; ++r)
         if (!std::isfinite(rest[c][r]))

@@ -6,7 +6,7 @@
 
 namespace skinbake {
 
-glm::mat4 rest_matrix(const LocalTransform& transform) {
+glm::dmat4 rest_matrix(const LocalTransform& transform) {
   if (transform.matrix) return *transform.matrix;
   return trs_matrix(transform.translation, transform.rotation, transform.scale);
 }

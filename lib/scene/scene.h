@@ -24,11 +24,13 @@ namespace skinbake {
 inline constexpr int kMaxInfluences = 8;
 
 // A node's rest local transform: either TRS or a full matrix (glTF `matrix`, COLLADA <matrix>).
+// Double precision, as glTF's JSON numbers are: node world and skin matrices are composed in
+// double and only rounded to float for the GPU.
 struct LocalTransform {
-  glm::vec3 translation{0.0f};
-  glm::quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
-  glm::vec3 scale{1.0f};
-  std::optional<glm::mat4>
+  glm::dvec3 translation{0.0};
+  glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+  glm::dvec3 scale{1.0};
+  std::optional<glm::dmat4>
       matrix;  // when set, it is the rest transform and TRS is its decomposition
 };
 
@@ -176,7 +178,7 @@ glm::mat<4, 4, T, Q> trs_matrix(const glm::vec<3, T, Q>& t, const glm::qua<T, Q>
 }
 
 // The rest local matrix of a node (its matrix, or T * R * S).
-glm::mat4 rest_matrix(const LocalTransform& transform);
+glm::dmat4 rest_matrix(const LocalTransform& transform);
 
 // Throws InputError naming scene.source when the structural invariants above do not hold
 // (node order, index ranges, per-vertex array sizes, key counts).

@@ -79,15 +79,22 @@ TEST(AnimSampler, StepKeysOnFrameBoundariesAreNotOneFrameLate) {
   }
 }
 
-TEST(AnimSampler, LinearAtAKeyTimeGivesThatKeyExactly) {
+TEST(AnimSampler, LinearAtAKeyTimeGivesThatKeyExactlyAndIsNotSnappedNearIt) {
   const float key = static_cast<float>(7.0 / 30.0);
   const Channel c =
       make_channel(ChannelPath::kTranslation, Interpolation::kLinear, {0.0f, key, 1.0f},
                    {{0.1f, 0.2f, 0.3f, 0}, {1.1f, 1.2f, 1.3f, 0}, {9, 9, 9, 0}});
-  const glm::dvec4 v = sample_channel(c, 7.0 / 30.0);
+  glm::dvec4 v = sample_channel(c, key);
   EXPECT_EQ(v.x, 1.1f);
   EXPECT_EQ(v.y, 1.2f);
   EXPECT_EQ(v.z, 1.3f);
+  // 1.5 microseconds after the key (a jitter real exporters leave, see BrainStem): interpolated
+  // towards the next key, not snapped, because the motion is continuous there.
+  const double t = double(key) + 1.5e-6;
+  v = sample_channel(c, t);
+  const double s = (t - key) / (1.0 - double(key));
+  EXPECT_NEAR(v.x, 1.1f + s * (9.0 - 1.1f), 1e-12);
+  EXPECT_GT(v.x, double(1.1f));
 }
 
 TEST(AnimSampler, LinearRotationIsSlerp) {

@@ -11,10 +11,10 @@ TEST(Scene, RestMatrixIsTrsOrTheMatrix) {
   LocalTransform t;
   t.translation = {1, 2, 3};
   t.scale = {2, 2, 2};
-  const glm::vec4 p = rest_matrix(t) * glm::vec4(1, 1, 1, 1);
-  EXPECT_EQ(p, glm::vec4(3, 4, 5, 1));
-  glm::mat4 m(0.0f);
-  m[3][3] = 1.0f;
+  const glm::dvec4 p = rest_matrix(t) * glm::dvec4(1, 1, 1, 1);
+  EXPECT_EQ(p, glm::dvec4(3, 4, 5, 1));
+  glm::dmat4 m(0.0);
+  m[3][3] = 1.0;
   t.matrix = m;
   EXPECT_EQ(rest_matrix(t), m);
 }
