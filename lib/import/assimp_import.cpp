@@ -498,6 +498,12 @@ Scene import_assimp(const std::string& path, Diagnostics& diagnostics) {
     std::string reason = importer.GetErrorString();
     if (reason.empty()) reason = "the scene is incomplete";
     reason = reason.substr(0, reason.find('\n'));
+    // Assimp 5.2's COLLADA reader fails on files with <morph> controllers (skin_and_morph.dae).
+    if (collada && !collada->morph_controllers.empty())
+      reason += fmt::format(
+          " (the file has morph controller '{}': Assimp 5.2 cannot read COLLADA "
+          "morph targets)",
+          collada->morph_controllers.front());
     throw InputError(fmt::format("{}: Assimp could not read it: {}", path, reason));
   }
   Importer state{path, *ai, diagnostics, Scene{}, {}, {}, {}};
@@ -519,6 +525,16 @@ Scene import_assimp(const std::string& path, Diagnostics& diagnostics) {
     state.scene.cameras.push_back(SceneCamera{node->second, static_cast<float>(yfov)});
   }
   if (collada) state.use_file_matrices(collada->matrix_tracks);
+  // Morph targets that Assimp imports (aiAnimMesh, e.g. FBX blend shapes) are not applied yet:
+  // say so instead of baking silently wrong.
+  for (unsigned m = 0; m < ai->mNumMeshes; ++m)
+    if (ai->mMeshes[m]->mNumAnimMeshes > 0) {
+      diagnostics.warn(fmt::format(
+          "{}: mesh {} has {} morph targets (blend shapes) that are not applied: only glTF morph "
+          "targets are supported",
+          path, m, ai->mMeshes[m]->mNumAnimMeshes));
+      break;
+    }
   validate_scene(state.scene);
   return std::move(state.scene);
 }

@@ -142,6 +142,8 @@ ColladaFile read_collada_file(const std::string& path) {
   };
 
   ColladaFile file;
+  for (const pugi::xpath_node& x : root.select_nodes("//library_controllers/controller[morph]"))
+    file.morph_controllers.emplace_back(x.node().attribute("id").value());
   std::vector<MatrixTrack>& tracks = file.matrix_tracks;
   for (const pugi::xpath_node& x : root.select_nodes("library_animations//channel")) {
     const pugi::xml_node channel = x.node();

@@ -26,6 +26,8 @@ struct ColladaFile {
   // Every <channel> in <library_animations> (nested <animation>s included) whose target is the
   // only <matrix> of a node's transform.
   std::vector<MatrixTrack> matrix_tracks;
+  // Ids of <morph> controllers: Assimp 5.2 does not turn them into morph targets (see README).
+  std::vector<std::string> morph_controllers;
 };
 
 // Parses and checks a .dae. Throws InputError naming the file and the problem: malformed XML,

@@ -11,6 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include "anim/pose.h"
 #include "anim/sampler.h"
+#include "core/error.h"
 #include "gltf_builder.h"
 #include "import/gltf_import.h"
 #include "skin/cpu_skinner.h"
@@ -224,6 +225,34 @@ TEST(AssimpImport, GltfTwinGivesTheSamePositionsAtTheKeys) {
     for (int v = 0; v < 4; ++v) expect_vec3(a[v], glm::dvec3(b[v]));
   }
   for (int v = 0; v < 4; ++v) expect_vec3(skinned_at(gltf, 1.0)[v], kAtOne[v]);
+}
+
+}  // namespace
+}  // namespace skinbake
+
+namespace skinbake {
+namespace {
+
+TEST(AssimpImport, ColladaMorphControllersGiveAClearError) {
+  // Assimp 5.2 cannot read COLLADA <morph> controllers (it fails on skin_and_morph.dae too): the
+  // error says why (README "Morph targets").
+  test::TempDir dir;
+  std::string text = test::read_file(test::collada_rig());
+  const std::string tag = "<library_controllers>";
+  text.replace(text.find(tag), tag.size(),
+               tag +
+                   R"(<controller id="face-morph"><morph source="#strip-mesh" method="NORMALIZED">)"
+                   R"(<targets/></morph></controller>)");
+  std::ofstream(dir / "morph.dae") << text;
+  Diagnostics diagnostics;
+  try {
+    import_assimp((dir / "morph.dae").string(), diagnostics);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("morph controller 'face-morph': Assimp 5.2 cannot read"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
