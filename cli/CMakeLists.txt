@@ -8,5 +8,6 @@ add_executable(skinbake
   weights_command.cpp
   diff_command.cpp
   frame_options.cpp
+  bash_completion.cpp
 )
 target_link_libraries(skinbake PRIVATE skinbake_lib CLI11::CLI11)

@@ -22,6 +22,11 @@ RunFunction add_bake_command(CLI::App& app) {
   auto options = std::make_shared<Options>();
   CLI::App* cmd =
       app.add_subcommand("bake", "Write the skinned vertices of every frame as a vertex cache");
+  cmd->footer(
+      "Examples:\n"
+      "  skinbake bake examples/tube/tube.gltf out/tube.pc2\n"
+      "  skinbake bake anim.dae out/anim.npy --frames 0-120 --fps 24 --normals\n"
+      "  skinbake bake anim.glb out/anim.obj --include-rigid --skinning dq --skinner cpu");
   cmd->add_option("asset", options->asset, "Asset to bake (.gltf, .glb, .dae, .fbx, ...)")
       ->required();
   cmd->add_option("output", options->output,

@@ -109,6 +109,12 @@ RunFunction add_diff_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
       app.add_subcommand("diff", "Compare outputs with goldens: images, vertex caches, manifests");
+  cmd->footer(
+      "Examples:\n"
+      "  skinbake diff goldens/ out/frames/ --fail 0.047 --failpercent 0.1\n"
+      "  skinbake diff goldens/tube.pc2 out/tube.pc2 --cache-tol 1e-5\n"
+      "  skinbake diff goldens/ out/ --report out/diff.json --junit out/diff.xml --diff-dir "
+      "out/heat");
   cmd->add_option("expected", o->expected, "Golden file or folder")->required();
   cmd->add_option("actual", o->actual, "File or folder to check")->required();
   add_diff_options(*cmd, o->diff);

@@ -21,6 +21,11 @@ RunFunction add_info_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info",
                                      "Describe an asset: meshes, skins, joint tree, clips, the "
                                      "frames a command would step, warnings");
+  cmd->footer(
+      "Examples:\n"
+      "  skinbake info examples/tube/tube.gltf\n"
+      "  skinbake info anim.dae --json > anim.json\n"
+      "  skinbake info anim.glb --clip Walk --fps 24");
   cmd->add_option("asset", options->asset, "glTF (.gltf/.glb) asset")->required();
   cmd->add_flag("--json", options->json, "Print the report as JSON (schema in README)");
   add_frame_options(*cmd, options->frames);

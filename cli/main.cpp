@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "bash_completion.h"
 #include "commands.h"
 #include "core/error.h"
 #include "core/version.h"
@@ -19,6 +20,11 @@ int main(int argc, char** argv) {
       skinbake::cli::add_render_command(app), skinbake::cli::add_weights_command(app),
       skinbake::cli::add_diff_command(app)};
 
+  // Hidden: the build generates the installed bash completion from this.
+  if (argc == 2 && std::string(argv[1]) == "--bash-completion") {
+    std::cout << skinbake::cli::bash_completion(app);
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

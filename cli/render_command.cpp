@@ -19,6 +19,11 @@ RunFunction add_render_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
       app.add_subcommand("render", "Render the GPU-skinned animation to an image sequence");
+  cmd->footer(
+      "Examples:\n"
+      "  skinbake render examples/tube/tube.gltf out/frames --size 512x512\n"
+      "  skinbake render anim.dae out/exr --format exr --depth --camera three-quarter\n"
+      "  skinbake render anim.glb out/frames --weights-pass --joint Hips --resume");
   add_render_options(*cmd, o->render);
   cmd->add_flag("--weights-pass", o->weights_pass,
                 "Also write weight images (weights_%04d) of the same frames");

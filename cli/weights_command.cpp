@@ -21,6 +21,11 @@ RunFunction add_weights_command(CLI::App& app) {
   o->render.pattern = "weights_%04d";
   CLI::App* cmd =
       app.add_subcommand("weights", "Render which vertices a joint moves, and how much");
+  cmd->footer(
+      "Examples:\n"
+      "  skinbake weights examples/tube/tube.gltf out/weights --joint 0\n"
+      "  skinbake weights anim.dae out/weights --joint LeftArm --legend\n"
+      "  skinbake weights anim.glb out/dominant --mode dominant --animate --frames 0-30");
   add_render_options(*cmd, o->render);
   cmd->add_option("--joint", o->joint, "Joint index (as `info` prints it) or name")->required();
   cmd->add_option("--skin", o->skin, "Skin index")->capture_default_str();

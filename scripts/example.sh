@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
-# The main job on the bundled example: installs what is needed, builds, describes
+# The main job on the bundled example: installs what is needed, builds the skinbake binary alone
+# (Release, in build-release/: the test suite's build/ is left alone), describes
 # examples/tube/tube.gltf, renders its animation to out/frames/ and bakes it to out/tube.pc2.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-BUILD_DIR=${BUILD_DIR:-build} bash scripts/build.sh -DCMAKE_BUILD_TYPE=Release
-"${BUILD_DIR:-build}/cli/skinbake" info examples/tube/tube.gltf
+build=${BUILD_DIR:-build-release}
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKINBAKE_BUILD_TESTS=OFF \
+  -DSKINBAKE_BUILD_BENCH=OFF >/dev/null
+cmake --build "$build" --target skinbake
+"$build/cli/skinbake" info examples/tube/tube.gltf
 mkdir -p out
-"${BUILD_DIR:-build}/cli/skinbake" render examples/tube/tube.gltf out/frames --size 512x512 --verbose
-"${BUILD_DIR:-build}/cli/skinbake" bake examples/tube/tube.gltf out/tube.pc2 --verbose
+"$build/cli/skinbake" render examples/tube/tube.gltf out/frames --size 512x512 --verbose
+"$build/cli/skinbake" bake examples/tube/tube.gltf out/tube.pc2 --verbose

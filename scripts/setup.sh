@@ -14,6 +14,7 @@ PACKAGES=(
   libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   glslang-tools
+  help2man dpkg-dev file
 )
 
 missing=()
