@@ -32,6 +32,8 @@ add_library(skinbake_lib STATIC
   import/influence_packing.cpp
   import/input_file.cpp
   import/load_scene.cpp
+  import/isolated_import.cpp
+  scene/scene_wire.cpp
   anim/sampler.cpp
   anim/polar_decomposition.cpp
   anim/matrix_keys.cpp

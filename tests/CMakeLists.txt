@@ -16,6 +16,8 @@ target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authori
 
 set(UNIT_TESTS
   unit/scene_test.cpp
+  unit/scene_scene_wire_test.cpp
+  unit/import_isolated_import_test.cpp
   unit/cache_cache_writer_test.cpp
   unit/import_assimp_import_test.cpp
   unit/import_collada_file_test.cpp

@@ -48,6 +48,27 @@ void check_structure(const std::string& path, const pugi::xml_node& root) {
       array_sizes[array.attribute("id").value()] = tokens;
     }
   }
+  // Index lists are read by Assimp as integers it trusts: a token that is not a non-negative
+  // integer below 2^31 (1e308, -1, 3.5) sent it allocating without bound.
+  for (const char* list : {"//p", "//v", "//vcount"}) {
+    for (const pugi::xpath_node& x : root.select_nodes(list)) {
+      const char* p = x.node().child_value();
+      for (size_t token = 0; *p; ++token) {
+        while (*p == ' ' || *p == '\n' || *p == '\t' || *p == '\r') ++p;
+        if (!*p) break;
+        const char* start = p;
+        unsigned long long value = 0;
+        bool ok = true;
+        for (; *p && *p != ' ' && *p != '\n' && *p != '\t' && *p != '\r'; ++p) {
+          ok = ok && *p >= '0' && *p <= '9' && value < (1ull << 31);
+          if (ok) value = value * 10 + static_cast<unsigned>(*p - '0');
+        }
+        if (!ok || value >= (1ull << 31))
+          fail(fmt::format("<{}> token {} is not an index ('{}')", list + 2, token,
+                           std::string(start, std::min<size_t>(p - start, 24))));
+      }
+    }
+  }
   for (const pugi::xpath_node& x : root.select_nodes("//accessor")) {
     const pugi::xml_node accessor = x.node();
     auto it = array_sizes.find(strip_hash(accessor.attribute("source").value()));

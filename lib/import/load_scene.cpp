@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "import/assimp_import.h"
 #include "import/gltf_import.h"
+#include "import/isolated_import.h"
 
 namespace skinbake {
 
@@ -19,7 +20,9 @@ Scene load_scene(const std::string& path, Diagnostics& diagnostics, const LoadOp
   if (ext == ".gltf" || ext == ".glb") {
     scene = import_gltf(path, diagnostics);
   } else if (ext == ".dae" || ext == ".zae" || ext == ".fbx" || is_assimp_extension(ext)) {
-    scene = import_assimp(path, diagnostics);
+    // Assimp runs in a child process: a crash or a runaway in it is an input error, not ours.
+    scene = import_isolated(
+        path, "Assimp", [&](Diagnostics& d) { return import_assimp(path, d); }, diagnostics);
   } else {
     throw InputError(
         fmt::format("{}: unsupported asset type '{}' (supported: .gltf, .glb, .dae, .zae, .fbx and "

@@ -126,6 +126,22 @@ void write_valid_rig(const std::filesystem::path& path, bool binary) {
 std::vector<BrokenAsset> broken_assets() {
   return {
       {"MissingFile", "missing.gltf", [](const std::filesystem::path&) {}, "no such file"},
+      // Three of the COLLADA mutants that killed skinbake inside Assimp (issue 13's fuzzing).
+      {"ColladaAssimpAssertOnAWeightIndex", "assert_v.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "<v>1 0  2 0", "<v>1 65536  2 0");
+       },
+       "the Assimp importer failed on it: it crashed (SIGABRT: ai_assert failure in"},
+      {"ColladaAssimpAssertOnADuplicatedP", "assert_p.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "<p>0 1 2 0 2 3</p>", "<p>0 1 2 0 2 3</p><p>0 1 2 0 2 3</p>");
+       },
+       "the Assimp importer failed on it: it crashed (SIGABRT: ai_assert failure in"},
+      {"ColladaHugeIndexToken", "huge_p.dae",
+       [](const std::filesystem::path& p) {
+         write_collada_edit(p, "<p>0 1 2 0 2 3</p>", "<p>0 1 2 0 2 1e308</p>");
+       },
+       "<p> token 5 is not an index ('1e308')"},
       {"MorphTargetCountDiffers", "morph_count.gltf",
        [](const std::filesystem::path& p) {
          morph_rig({{0, 1, 0}, {0, 1, 0}}, {0.0f, 1.0f}).write(p.string());
