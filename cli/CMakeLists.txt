@@ -9,5 +9,6 @@ add_executable(skinbake
   diff_command.cpp
   frame_options.cpp
   bash_completion.cpp
+  printable.cpp
 )
 target_link_libraries(skinbake PRIVATE skinbake_lib CLI11::CLI11)

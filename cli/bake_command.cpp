@@ -7,6 +7,7 @@
 #include "commands.h"
 #include "frame_options.h"
 #include "import/load_scene.h"
+#include "printable.h"
 
 namespace skinbake::cli {
 
@@ -73,7 +74,7 @@ RunFunction add_bake_command(CLI::App& app) {
     const Scene scene = load_scene(options->asset, diagnostics);
     if (!options->quiet)
       for (const std::string& w : diagnostics.warnings)
-        std::cerr << "skinbake: warning: " << w << "\n";
+        std::cerr << "skinbake: warning: " << printable(w) << "\n";
     // With --check the cache is baked under its own name in a temporary folder and compared.
     BakeReport report;
     const int code = run_checked(options->check, options->output,

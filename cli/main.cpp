@@ -8,7 +8,9 @@
 #include "bash_completion.h"
 #include "commands.h"
 #include "core/error.h"
+#include "core/stop_signal.h"
 #include "core/version.h"
+#include "printable.h"
 
 int main(int argc, char** argv) {
   using skinbake::ExitCode;
@@ -25,11 +27,19 @@ int main(int argc, char** argv) {
     std::cout << skinbake::cli::bash_completion(app);
     return 0;
   }
+  skinbake::install_stop_handlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);  // prints help/version (code 0) or the usage error
-    return code == 0 ? 0 : static_cast<int>(ExitCode::kBadInput);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, like every other error, with where to look next.
+    std::string sub;
+    for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name();
+    std::string what = e.what();
+    if (app.get_subcommands().empty() && argc < 2) what = "no subcommand given";
+    std::cerr << "skinbake: error: " << skinbake::cli::printable(what) << " (usage: skinbake" << sub
+              << " --help)\n";
+    return static_cast<int>(ExitCode::kBadInput);
   }
   try {
     for (auto& run : commands) {
@@ -38,10 +48,10 @@ int main(int argc, char** argv) {
     }
     return static_cast<int>(ExitCode::kBadInput);
   } catch (const skinbake::Error& e) {
-    std::cerr << "skinbake: error: " << e.what() << "\n";
+    std::cerr << "skinbake: error: " << skinbake::cli::printable(e.what()) << "\n";
     return static_cast<int>(e.code());
   } catch (const std::exception& e) {
-    std::cerr << "skinbake: internal error: " << e.what() << "\n";
+    std::cerr << "skinbake: internal error: " << skinbake::cli::printable(e.what()) << "\n";
     return static_cast<int>(ExitCode::kBadInput);
   }
 }

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "image/image_io.h"
+#include "printable.h"
 
 namespace skinbake::cli {
 namespace {
@@ -117,7 +118,7 @@ int run_render(const Scene& scene, const RenderCliOptions& cli, RenderSequenceOp
   const RenderSequenceReport report = render_sequence(scene, options, diagnostics, progress);
   if (!cli.quiet)
     for (const std::string& w : diagnostics.warnings)
-      std::cerr << "skinbake: warning: " << w << "\n";
+      std::cerr << "skinbake: warning: " << printable(w) << "\n";
   if (cli.verbose) {
     std::cerr << fmt::format("skinbake: GL {}: {} | {}\n", report.gl.backend, report.gl.renderer,
                              report.gl.version);

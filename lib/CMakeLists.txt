@@ -24,6 +24,8 @@ add_custom_command(
 
 # libskinbake: scene model, importers, animation sampling, skinning, reports.
 add_library(skinbake_lib STATIC
+  core/sha256.cpp
+  core/stop_signal.cpp
   scene/scene.cpp
   import/assimp_import.cpp
   import/collada_file.cpp

@@ -40,15 +40,24 @@ std::optional<int> select_clip(const Scene& scene, const std::string& name_or_in
 }
 
 FrameRange frame_range(double duration, double fps, const std::string& spec) {
-  if (!(fps > 0.0) || !std::isfinite(fps))
-    throw InputError(fmt::format("--fps must be a positive number, not {}", fps));
+  if (!(fps > 0.0) || !std::isfinite(fps) || fps > kMaxFps)
+    throw InputError(
+        fmt::format("--fps must be a number above 0 and at most {}, not {}", kMaxFps, fps));
   FrameRange range;
   range.fps = fps;
+  auto check_count = [&] {
+    if (range.last > kMaxFrameNumber || range.count() > kMaxFrames)
+      throw InputError(fmt::format(
+          "frames {}-{}: at most {} frames per run and frame numbers up to {} (split the range)",
+          range.first, range.last, kMaxFrames, kMaxFrameNumber));
+  };
   if (spec.empty()) {
     // Durations are float32 key times: 1e-3 of a frame absorbs their rounding so the frame that
     // sits on the last key is not lost (e.g. 1.9999999 s * 30).
     range.first = 0;
-    range.last = static_cast<int>(std::floor(std::max(0.0, duration) * fps + 1e-3));
+    const double last = std::floor(std::max(0.0, double(duration)) * fps + 1e-3);
+    range.last = static_cast<int>(std::min(last, double(kMaxFrameNumber) + 1));
+    check_count();
     return range;
   }
   // "A-B" with optional leading minus signs on A and B; "A" alone is one frame.
@@ -58,8 +67,11 @@ FrameRange frame_range(double duration, double fps, const std::string& spec) {
       dash == std::string::npos ? a : std::string_view(spec).substr(dash + 1);
   if (!parse_int(a, range.first) || !parse_int(b, range.last))
     throw InputError(fmt::format("--frames '{}' is not a frame range like 0-48 or 12", spec));
+  if (range.first < 0 || range.last < 0)
+    throw InputError(fmt::format("--frames '{}': frame numbers start at 0", spec));
   if (range.first > range.last)
     throw InputError(fmt::format("--frames '{}': the first frame is after the last", spec));
+  check_count();
   return range;
 }
 

@@ -14,6 +14,12 @@ namespace skinbake {
 // listing the available clips when the request matches none.
 std::optional<int> select_clip(const Scene& scene, const std::string& name_or_index);
 
+// Limits that keep every frame count and file name representable; a larger job is split into
+// several runs (or shards). Documented in README ("Frame options").
+inline constexpr double kMaxFps = 1000.0;
+inline constexpr int kMaxFrames = 1'000'000;       // frames in one run
+inline constexpr int kMaxFrameNumber = 9'999'999;  // largest frame number
+
 struct FrameRange {
   int first = 0;
   int last = 0;  // inclusive
@@ -23,7 +29,8 @@ struct FrameRange {
 };
 
 // The frames to step: `spec` is "A-B" (inclusive), "A", or "" for 0 .. floor(duration * fps),
-// the frame on the last key included. Throws InputError for a malformed spec or fps <= 0.
+// the frame on the last key included. Throws InputError for a malformed spec, a negative frame,
+// fps outside (0, kMaxFps], or a range past the limits above.
 FrameRange frame_range(double duration, double fps, const std::string& spec);
 
 // What a command steps: the selected clip (nullopt: the rest pose, one frame unless `frames`

@@ -8,6 +8,7 @@
 #include "anim/pose.h"
 #include "cache/atomic_file.h"
 #include "core/error.h"
+#include "core/stop_signal.h"
 #include "core/version.h"
 #include "skin/cpu_skinner.h"
 #include "skin/gpu_skinner.h"
@@ -72,6 +73,10 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
                 const std::function<void(int, int)>& progress) {
   const FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
   const std::vector<int> meshes = select_meshes(scene, options.include_rigid);
+  std::error_code ec;
+  if (std::filesystem::is_directory(options.output, ec))
+    throw OutputError(fmt::format("{}: is a folder, not a cache file", options.output.string()));
+  remove_stale_temporaries(options.output.parent_path());  // left by a killed bake
   const FrameRange& range = selection.range;
 
   CacheLayout layout;
@@ -121,6 +126,7 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
         options.normals ? std::span<const glm::vec3>(normals) : std::span<const glm::vec3>());
     report.writing_seconds += seconds_since(start);
     if (progress) progress(frame - range.first + 1, range.count());
+    if (const int signal = stop_requested()) throw Interrupted(signal);  // nothing is kept
   };
 
   if (gpu) {
@@ -187,7 +193,12 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   AtomicFile file(manifest_path);
   file.write(manifest.dump(2) + "\n");
   file.commit();
-  writer->finish();
+  try {
+    writer->finish();
+  } catch (...) {
+    std::filesystem::remove(manifest_path, ec);  // no manifest without its cache
+    throw;
+  }
   return report;
 }
 

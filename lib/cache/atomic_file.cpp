@@ -1,48 +1,80 @@
 #include "cache/atomic_file.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
+#include <regex>
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include "core/error.h"
 
 namespace skinbake {
+namespace {
+
+[[noreturn]] void fail(const std::filesystem::path& path, const char* what, int error) {
+  throw OutputError(fmt::format("{}: {}: {}", path.string(), what, std::strerror(error)));
+}
+
+}  // namespace
+
+std::filesystem::path temporary_name(const std::filesystem::path& path, long pid) {
+  return path.parent_path() / fmt::format(".{}.skinbake-{}.tmp", path.filename().string(), pid);
+}
 
 AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
-  temp_ = path_;
-  temp_ += fmt::format(".tmp-{}", getpid());
-  out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_)
-    throw OutputError(
-        fmt::format("{}: cannot be written: {}", path_.string(), std::strerror(errno)));
+  temp_ = temporary_name(path_, getpid());
+  fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail(path_, "cannot be written", errno);
 }
 
 AtomicFile::~AtomicFile() {
   if (committed_) return;
-  out_.close();
-  std::error_code ec;
-  std::filesystem::remove(temp_, ec);
+  if (fd_ >= 0) ::close(fd_);
+  ::unlink(temp_.c_str());
 }
 
 void AtomicFile::write(const void* data, size_t size) {
-  out_.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  if (!out_)
-    throw OutputError(fmt::format("{}: write failed: {}", path_.string(), std::strerror(errno)));
+  const char* bytes = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd_, bytes, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail(path_, "write failed", n < 0 ? errno : ENOSPC);
+    bytes += n;
+    size -= static_cast<size_t>(n);
+  }
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  out_.close();
-  if (!out_)
-    throw OutputError(fmt::format("{}: write failed: {}", path_.string(), std::strerror(errno)));
-  std::error_code ec;
-  std::filesystem::rename(temp_, path_, ec);
-  if (ec)
-    throw OutputError(
-        fmt::format("{}: cannot be renamed into place: {}", path_.string(), ec.message()));
+  if (::fsync(fd_) != 0) fail(path_, "write failed", errno);
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) fail(path_, "write failed", errno);
+  if (::rename(temp_.c_str(), path_.c_str()) != 0)
+    fail(path_, "cannot be renamed into place", errno);
   committed_ = true;
+}
+
+int remove_stale_temporaries(const std::filesystem::path& folder) {
+  static const std::regex pattern(R"(\..+\.skinbake-([0-9]+)\.tmp)");
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder.empty() ? "." : folder, ec)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (!std::regex_match(name, m, pattern)) continue;
+    const long pid = std::stol(m[1].str());
+    if (pid == getpid()) continue;
+    // kill(pid, 0) fails with ESRCH only when no such process exists.
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      if (std::filesystem::remove(entry.path(), rm)) ++removed;
+    }
+  }
+  return removed;
 }
 
 }  // namespace skinbake

@@ -195,7 +195,15 @@ void diff_manifest(FileDiff& d, const std::filesystem::path& expected,
     if (j.is_discarded()) throw InputError(fmt::format("{}: not valid JSON", p.string()));
     return j;
   };
-  const nlohmann::json a = load(expected), b = load(actual);
+  nlohmann::json a = load(expected), b = load(actual);
+  // Each frame's file size and hash (for --resume) follow the pixels, which the images' own
+  // comparison judges with its tolerances: they are not manifest fields to match exactly.
+  for (nlohmann::json* manifest : {&a, &b})
+    if (manifest->contains("frames") && (*manifest)["frames"].is_array())
+      for (nlohmann::json& frame : (*manifest)["frames"])
+        if (frame.is_object())
+          for (const char* key : {"bytes", "sha256", "second_pass_bytes", "second_pass_sha256"})
+            frame.erase(key);
   std::vector<std::string> differing;
   for (const char* key : {"clip", "fps", "frames", "image", "camera", "first_frame", "last_frame",
                           "vertices", "format", "space"})

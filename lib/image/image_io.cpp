@@ -2,13 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include "cache/atomic_file.h"
 #include "core/error.h"
+#include "core/sha256.h"
 
 namespace skinbake {
 
@@ -47,16 +51,23 @@ glm::vec3 srgb_to_linear(glm::vec3 srgb) {
   return {srgb_to_linear(srgb.r), srgb_to_linear(srgb.g), srgb_to_linear(srgb.b)};
 }
 
-void write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
-                 bool with_depth) {
-  // The extension tells OpenImageIO the format; the temporary name keeps it at the end.
-  std::filesystem::path temp =
-      path.parent_path() /
-      fmt::format(".{}.tmp-{}{}", path.stem().string(), getpid(), image_extension(format));
-  auto out = OIIO::ImageOutput::create(temp.string());
+WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
+                        bool with_depth) {
+  // Encoded into memory, then written with every write checked and fsynced (AtomicFile):
+  // OpenImageIO's writers do not all report a short write on a full disk.
+  auto out = OIIO::ImageOutput::create(path.string());
   if (!out)
     throw OutputError(fmt::format("{}: OpenImageIO cannot write this format: {}", path.string(),
                                   OIIO::geterror()));
+  // TIFF goes through a scratch file: libtiff seeks back over what it wrote, and OpenImageIO
+  // 2.4's memory proxy then loses the directory. The scratch file is read back and checked.
+  const bool in_memory = format != ImageFormat::kTiff && out->supports("ioproxy");
+  const std::filesystem::path scratch =
+      temporary_name(path.parent_path() / (path.filename().string() + ".encode"), getpid());
+  std::vector<unsigned char> encoded;
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  if (in_memory) out->set_ioproxy(&memory);
+  const std::string target = in_memory ? path.string() : scratch.string();
   const size_t pixels = static_cast<size_t>(image.width) * image.height;
   bool ok = false;
   if (format == ImageFormat::kExr) {
@@ -74,7 +85,7 @@ void write_image(const std::filesystem::path& path, ImageFormat format, const Im
       for (int c = 0; c < 4; ++c) data[p * spec.nchannels + c] = image.rgba[p * 4 + c];
       if (depth) data[p * spec.nchannels + 4] = image.depth[p];
     }
-    ok = out->open(temp.string(), spec) && out->write_image(OIIO::TypeDesc::FLOAT, data.data());
+    ok = out->open(target, spec) && out->write_image(OIIO::TypeDesc::FLOAT, data.data());
   } else {
     const int channels = format == ImageFormat::kJpeg ? 3 : 4;  // JPEG has no alpha
     OIIO::ImageSpec spec(image.width, image.height, channels, OIIO::TypeDesc::UINT8);
@@ -90,21 +101,40 @@ void write_image(const std::filesystem::path& path, ImageFormat format, const Im
         data[p * channels + 3] = static_cast<std::uint8_t>(
             std::lround(std::clamp(image.rgba[p * 4 + 3], 0.0f, 1.0f) * 255.0f));
     }
-    ok = out->open(temp.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, data.data());
+    ok = out->open(target, spec) && out->write_image(OIIO::TypeDesc::UINT8, data.data());
   }
   const bool closed = out->close();
-  if (!ok || !closed) {
-    const std::string why = out->geterror();
+  if (!in_memory) {
+    std::ifstream in(scratch, std::ios::binary);
+    encoded.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    in.close();
+    const bool decodes = ok && closed && !check_image_file(scratch, image.width, image.height);
     std::error_code ec;
-    std::filesystem::remove(temp, ec);
-    throw OutputError(fmt::format("{}: cannot be written: {}", path.string(),
+    std::filesystem::remove(scratch, ec);
+    ok = ok && decodes;
+  }
+  if (!ok || !closed || encoded.empty()) {
+    const std::string why = out->geterror();
+    throw OutputError(fmt::format("{}: cannot be encoded: {}", path.string(),
                                   why.empty() ? "unknown error" : why));
   }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec)
-    throw OutputError(
-        fmt::format("{}: cannot be renamed into place: {}", path.string(), ec.message()));
+  AtomicFile file(path);
+  file.write(encoded.data(), encoded.size());
+  file.commit();
+  return WrittenFile{encoded.size(), sha256_hex(encoded.data(), encoded.size())};
+}
+
+std::optional<std::string> check_image_file(const std::filesystem::path& path, int width,
+                                            int height) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in) return "does not decode";
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.width != width || spec.height != height)
+    return fmt::format("is {}x{}, not {}x{}", spec.width, spec.height, width, height);
+  std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
+    return "does not decode to the end";
+  return std::nullopt;
 }
 
 DecodedImage decode_texture(const TextureImage& texture, const std::string& what) {

@@ -2,7 +2,9 @@
 // and textures in (any format OpenImageIO reads, from the bytes the importers kept).
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "image/image.h"
@@ -17,11 +19,23 @@ ImageFormat parse_image_format(const std::string& name);
 // The file extension, with the dot (".png").
 const char* image_extension(ImageFormat format);
 
-// Writes `image` to `path` atomically (temporary name, then rename). 8-bit formats hold
-// sRGB-encoded colour; EXR holds linear half-float RGBA, plus Z when `with_depth` and the image
-// has depth. No time stamps or host names are written: same pixels, same bytes. Throws OutputError.
-void write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
-                 bool with_depth);
+// What a write put on disk, for manifests and --resume checks.
+struct WrittenFile {
+  std::size_t bytes = 0;
+  std::string sha256;
+};
+
+// Writes `image` to `path` atomically (cache/atomic_file.h: checked writes, fsync, rename).
+// 8-bit formats hold sRGB-encoded colour; EXR holds linear half-float RGBA, plus Z when
+// `with_depth` and the image has depth. No time stamps or host names are written: same pixels,
+// same bytes. Throws OutputError.
+WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
+                        bool with_depth);
+
+// Why the image file at `path` is not a complete width x height image (it does not open, has
+// another size, or does not decode to its end), or nullopt when it is.
+std::optional<std::string> check_image_file(const std::filesystem::path& path, int width,
+                                            int height);
 
 // Decodes a texture the importer kept encoded; throws InputError naming `what` when it cannot.
 DecodedImage decode_texture(const TextureImage& texture, const std::string& what);

@@ -52,13 +52,15 @@ void ImageWriterPool::work() {
     }
     changed_.notify_all();
     std::exception_ptr error;
+    WrittenFile file;
     try {
-      write_image(job.path, job.format, job.image, job.with_depth);
+      file = write_image(job.path, job.format, job.image, job.with_depth);
     } catch (...) {
       error = std::current_exception();
     }
     {
       std::unique_lock<std::mutex> lock(mutex_);
+      if (!error) written_[job.path] = file;
       --busy_;
       if (error && !error_) error_ = error;
     }

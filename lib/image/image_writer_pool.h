@@ -7,6 +7,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -26,6 +27,11 @@ class ImageWriterPool {
   void write(std::filesystem::path path, ImageFormat format, Image image, bool with_depth);
   // Waits until every queued image is written; rethrows the first error.
   void finish();
+  // What each finished write put on disk, by path (complete after finish()).
+  std::map<std::filesystem::path, WrittenFile> written() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return written_;
+  }
 
  private:
   struct Job {
@@ -37,7 +43,8 @@ class ImageWriterPool {
   void work();
   void rethrow_locked(std::unique_lock<std::mutex>& lock);
 
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
+  std::map<std::filesystem::path, WrittenFile> written_;
   std::condition_variable changed_;
   std::deque<Job> queue_;
   int busy_ = 0;

@@ -1,16 +1,19 @@
 #include "render/render_sequence.h"
 
 #include <fstream>
+#include <map>
 #include <regex>
 #include <thread>
+#include <tuple>
 
 #include <fmt/format.h>
-#include <openssl/evp.h>
 
 #include "anim/frame_range.h"
 #include "anim/pose.h"
 #include "cache/atomic_file.h"
 #include "core/error.h"
+#include "core/sha256.h"
+#include "core/stop_signal.h"
 #include "core/version.h"
 #include "image/image_writer_pool.h"
 
@@ -31,24 +34,46 @@ std::string frame_file_name(const std::string& pattern, int frame, ImageFormat f
   return name + image_extension(format);
 }
 
-std::string sha256_of_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot be read", path.string()));
-  EVP_MD_CTX* context = EVP_MD_CTX_new();
-  EVP_DigestInit_ex(context, EVP_sha256(), nullptr);
-  std::vector<char> buffer(1 << 16);
-  while (in) {
-    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-    EVP_DigestUpdate(context, buffer.data(), static_cast<size_t>(in.gcount()));
-  }
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  EVP_DigestFinal_ex(context, digest, &length);
-  EVP_MD_CTX_free(context);
-  std::string hex;
-  for (unsigned int i = 0; i < length; ++i) hex += fmt::format("{:02x}", digest[i]);
-  return hex;
+namespace {
+
+// The frame files an earlier manifest in the folder recorded, with their sizes and hashes.
+std::map<std::string, WrittenFile> recorded_files(const std::filesystem::path& manifest_path) {
+  std::map<std::string, WrittenFile> files;
+  std::ifstream in(manifest_path);
+  if (!in) return files;
+  const nlohmann::json manifest = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!manifest.is_object() || !manifest.contains("frames") || !manifest["frames"].is_array())
+    return files;
+  for (const nlohmann::json& frame : manifest["frames"])
+    for (const auto& [file, bytes, sha] :
+         {std::tuple{"file", "bytes", "sha256"},
+          std::tuple{"second_pass_file", "second_pass_bytes", "second_pass_sha256"}})
+      if (frame.contains(file) && frame.contains(bytes) && frame.contains(sha) &&
+          frame[file].is_string() && frame[bytes].is_number_unsigned() && frame[sha].is_string())
+        files[frame[file].get<std::string>()] =
+            WrittenFile{frame[bytes].get<size_t>(), frame[sha].get<std::string>()};
+  return files;
 }
+
+// --resume skips a frame file only when it decodes completely at the expected size and, where an
+// earlier manifest recorded it, has the recorded size and hash. Verified files go into `kept`.
+bool verify_frame_file(const std::filesystem::path& path, const RenderSettings& settings,
+                       const std::map<std::string, WrittenFile>& previous,
+                       std::map<std::string, WrittenFile>& kept) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  if (check_image_file(path, settings.width, settings.height)) return false;
+  const WrittenFile actual{static_cast<size_t>(std::filesystem::file_size(path, ec)),
+                           sha256_of_file(path)};
+  auto it = previous.find(path.filename().string());
+  if (it != previous.end() &&
+      (it->second.bytes != actual.bytes || it->second.sha256 != actual.sha256))
+    return false;
+  kept[path.filename().string()] = actual;
+  return true;
+}
+
+}  // namespace
 
 RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOptions& options,
                                      Diagnostics& diagnostics,
@@ -67,6 +92,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   if (!std::filesystem::is_directory(options.output_dir))
     throw OutputError(
         fmt::format("{}: cannot be created as an output folder", options.output_dir.string()));
+  remove_stale_temporaries(options.output_dir);  // left by a killed run
   auto pose_at = [&](int frame) {
     return selection.clip ? sample_clip(scene, scene.clips[*selection.clip], range.time(frame))
                           : rest_pose(scene);
@@ -126,13 +152,22 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   // encoding runs on worker threads (bounded queue, so memory stays flat).
   nlohmann::json frames = nlohmann::json::array();
   std::vector<int> todo;
+  const std::map<std::string, WrittenFile> previous =
+      options.resume ? recorded_files(options.output_dir / "manifest.json")
+                     : std::map<std::string, WrittenFile>{};
+  std::map<std::string, WrittenFile> kept;  // frames --resume verified and skips
   for (int frame = range.first; frame <= range.last; ++frame) {
     const std::string name = frame_file_name(options.pattern, frame, options.format);
     frames.push_back({{"frame", frame}, {"time", range.time(frame)}, {"file", name}});
-    if (second)
-      frames.back()["second_pass_file"] =
-          frame_file_name(options.second_pattern, frame, options.format);
-    if (options.resume && std::filesystem::exists(options.output_dir / name))
+    std::vector<std::string> files = {name};
+    if (second) {
+      files.push_back(frame_file_name(options.second_pattern, frame, options.format));
+      frames.back()["second_pass_file"] = files.back();
+    }
+    bool complete = options.resume;
+    for (const std::string& file : files)
+      complete = complete && verify_frame_file(options.output_dir / file, settings, previous, kept);
+    if (complete)
       ++report.skipped;
     else
       todo.push_back(frame);
@@ -162,8 +197,29 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     }
     ++report.rendered;
     if (progress) progress(report.skipped + report.rendered, range.count());
+    if (stop_requested()) break;  // the frames in flight are dropped; the written ones kept
   }
   writers.finish();
+  // Each frame's size and hash, so that --resume can tell a complete frame from a broken one.
+  std::map<std::string, WrittenFile> on_disk = kept;
+  for (const auto& [path, file] : writers.written()) on_disk[path.filename().string()] = file;
+  const int signal = stop_requested();
+  nlohmann::json listed = nlohmann::json::array();
+  for (nlohmann::json& frame : frames) {
+    bool done = true;
+    for (const char* key : {"file", "second_pass_file"}) {
+      if (!frame.contains(key)) continue;
+      auto it = on_disk.find(frame[key].get<std::string>());
+      if (it == on_disk.end()) {
+        done = false;
+        continue;
+      }
+      frame[std::string(key) == "file" ? "bytes" : "second_pass_bytes"] = it->second.bytes;
+      frame[std::string(key) == "file" ? "sha256" : "second_pass_sha256"] = it->second.sha256;
+    }
+    if (done) listed.push_back(frame);
+  }
+  frames = listed;
   if (todo.empty() && progress) progress(range.count(), range.count());
 
   nlohmann::json& manifest = report.manifest;
@@ -189,9 +245,11 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
                     {"renderer", report.gl.renderer},
                     {"version", report.gl.version}};
   manifest["options"] = options.command_options;
+  manifest["complete"] = signal == 0;
   AtomicFile file(options.output_dir / "manifest.json");
   file.write(manifest.dump(2) + "\n");
   file.commit();
+  if (signal) throw Interrupted(signal);
   return report;
 }
 

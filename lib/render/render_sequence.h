@@ -54,7 +54,4 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
                                      Diagnostics& diagnostics,
                                      const std::function<void(int, int)>& progress = {});
 
-// SHA-256 of a file's bytes, lowercase hex (OpenSSL); throws InputError when unreadable.
-std::string sha256_of_file(const std::filesystem::path& path);
-
 }  // namespace skinbake

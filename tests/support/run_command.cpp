@@ -1,6 +1,7 @@
 #include "support/run_command.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,8 +13,29 @@
 #include "support/test_paths.h"
 
 namespace skinbake::test {
+namespace {
+
+CommandResult run(const std::vector<std::string>& argv, const std::vector<std::string>& env,
+                  double signal_after, int signal);
+
+}  // namespace
+
 CommandResult run_command(const std::vector<std::string>& argv,
                           const std::vector<std::string>& env) {
+  return run(argv, env, 0.0, 0);
+}
+
+CommandResult run_skinbake_then_signal(const std::vector<std::string>& args, double seconds,
+                                       int signal) {
+  std::vector<std::string> argv = {skinbake_binary()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run(argv, {}, seconds, signal);
+}
+
+namespace {
+
+CommandResult run(const std::vector<std::string>& argv, const std::vector<std::string>& env,
+                  double signal_after, int signal) {
   // Output goes to files rather than pipes so that large outputs cannot deadlock the child.
   TempDir dir;
   const std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
@@ -35,6 +57,10 @@ CommandResult run_command(const std::vector<std::string>& argv,
   }
   int status = 0;
   struct rusage usage {};
+  if (signal) {
+    usleep(static_cast<useconds_t>(signal_after * 1e6));
+    kill(pid, signal);
+  }
   wait4(pid, &status, 0, &usage);
   CommandResult result;
   result.max_rss_kb = usage.ru_maxrss;
@@ -43,6 +69,8 @@ CommandResult run_command(const std::vector<std::string>& argv,
   result.err = read_file(err_path);
   return result;
 }
+
+}  // namespace
 
 CommandResult run_skinbake(const std::vector<std::string>& args,
                            const std::vector<std::string>& env) {

@@ -17,6 +17,11 @@ struct CommandResult {
 CommandResult run_command(const std::vector<std::string>& argv,
                           const std::vector<std::string>& env = {});
 
+// Like run_skinbake, but sends `signal` to the child `seconds` after it started (if it still
+// runs); exit_code is -1 when the signal killed it.
+CommandResult run_skinbake_then_signal(const std::vector<std::string>& args, double seconds,
+                                       int signal);
+
 // run_command({skinbake_binary(), args...})
 CommandResult run_skinbake(const std::vector<std::string>& args,
                            const std::vector<std::string>& env = {});

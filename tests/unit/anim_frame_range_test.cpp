@@ -27,9 +27,17 @@ TEST(AnimFrameRange, ParsesInclusiveRanges) {
   r = frame_range(10.0, 24.0, "7");
   EXPECT_EQ(r.first, 7);
   EXPECT_EQ(r.last, 7);
-  r = frame_range(10.0, 24.0, "-3-2");
-  EXPECT_EQ(r.first, -3);
-  EXPECT_EQ(r.last, 2);
+}
+
+TEST(AnimFrameRange, RejectsNegativeFramesAndRangesPastTheLimits) {
+  for (const char* bad : {"-3-2", "-5--2", "-1", "0-99999999", "0-1000000"})
+    EXPECT_THROW(frame_range(10.0, 24.0, bad), InputError) << bad;
+  EXPECT_EQ(frame_range(10.0, 24.0, "0-999999").count(), kMaxFrames);
+  // --fps 1e300 used to overflow the frame count ("frames 0--2147483648").
+  EXPECT_THROW(frame_range(10.0, 1e300, ""), InputError);
+  EXPECT_THROW(frame_range(10.0, 1001.0, ""), InputError);
+  EXPECT_THROW(frame_range(1e9, 1000.0, ""), InputError);  // a 1e9 s clip
+  EXPECT_EQ(frame_range(10.0, 1000.0, "").last, 10000);
 }
 
 TEST(AnimFrameRange, RejectsMalformedRangesAndRates) {
