@@ -1,5 +1,6 @@
 #include "cache/cache_reader.h"
 
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <regex>
@@ -38,7 +39,14 @@ float f32(const std::string& b, size_t at, bool big_endian) {
 
 CacheData read_points(const std::string& bytes, size_t offset, int frames, int points,
                       bool big_endian, const std::filesystem::path& path) {
-  if (frames < 0 || points < 0 || offset + size_t(frames) * points * 12 != bytes.size())
+  // Checked by division, so that a hostile header cannot overflow the product; a frame of no
+  // points must not multiply either (2^31 empty frames are 48 GB of vectors).
+  const size_t room = bytes.size() >= offset ? bytes.size() - offset : 0;
+  const bool fits = frames >= 0 && points >= 0 && bytes.size() >= offset &&
+                    (frames == 0 || (points > 0 && size_t(points) <= room / 12 / size_t(frames) &&
+                                     size_t(frames) * size_t(points) * 12 == room)) &&
+                    (frames > 0 || room == 0);
+  if (!fits)
     throw InputError(fmt::format("{}: {} frames of {} points do not fill the file ({} bytes)",
                                  path.string(), frames, points, bytes.size()));
   CacheData data;
@@ -78,7 +86,11 @@ CacheData read_cache(const std::filesystem::path& path) {
       if (header.find("'<f4'") == std::string::npos ||
           !std::regex_search(header, m, std::regex(R"('shape': \((\d+), (\d+), 3\))")))
         throw InputError(fmt::format("{}: not a float32 (frames, points, 3) array", path.string()));
-      return read_points(bytes, 10 + length, std::stoi(m[1]), std::stoi(m[2]), false, path);
+      const long long frames = std::stoll(m[1]), points = std::stoll(m[2]);
+      if (frames > INT32_MAX || points > INT32_MAX)
+        throw InputError(fmt::format("{}: shape ({}, {}, 3) is too large", path.string(), frames,
+                                     points));
+      return read_points(bytes, 10 + length, int(frames), int(points), false, path);
     }
     if (ext == ".obj") {
       CacheData data;

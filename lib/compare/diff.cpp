@@ -44,6 +44,12 @@ Pixels read_pixels(const std::filesystem::path& path) {
   if (!in)
     throw InputError(fmt::format("{}: unreadable image: {}", path.string(), OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
+  // A header can declare any size: refuse what no skinbake render can be (16384^2, 5 channels)
+  // before allocating for it.
+  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 ||
+      spec.nchannels < 1 || spec.nchannels > 16)
+    throw InputError(fmt::format("{}: declares a {}x{}x{} image, beyond 16384x16384x16",
+                                 path.string(), spec.width, spec.height, spec.nchannels));
   Pixels p{spec.width, spec.height, spec.nchannels, {}};
   p.data.resize(size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, p.data.data()))

@@ -131,6 +131,7 @@ std::optional<std::string> check_image_file(const std::filesystem::path& path, i
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width != width || spec.height != height)
     return fmt::format("is {}x{}, not {}x{}", spec.width, spec.height, width, height);
+  if (spec.nchannels < 1 || spec.nchannels > 16) return "has an impossible channel count";
   std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
     return "does not decode to the end";
@@ -151,6 +152,11 @@ DecodedImage decode_texture(const TextureImage& texture, const std::string& what
     throw InputError(fmt::format("{}: texture cannot be decoded: {}", what, OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   DecodedImage image;
+  // A texture header can declare any size: refuse one beyond 16384^2 before allocating.
+  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 ||
+      spec.nchannels < 1 || spec.nchannels > 16)
+    throw InputError(fmt::format("{}: texture declares a {}x{}x{} image, beyond 16384x16384x16",
+                                 what, spec.width, spec.height, spec.nchannels));
   image.width = spec.width;
   image.height = spec.height;
   std::vector<std::uint8_t> data(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
