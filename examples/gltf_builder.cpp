@@ -124,4 +124,25 @@ void GltfBuilder::write(const std::string& path, bool binary, bool embed_images)
     throw std::runtime_error("could not write " + path);
 }
 
+int GltfBuilder::add_skin(const std::vector<int>& joints,
+                          const std::vector<glm::mat4>& inverse_binds) {
+  tinygltf::Skin skin;
+  skin.joints = joints;
+  skin.inverseBindMatrices = add_mat4(inverse_binds);
+  model.skins.push_back(skin);
+  return static_cast<int>(model.skins.size()) - 1;
+}
+
+int GltfBuilder::add_mesh_node(const std::string& name, const tinygltf::Primitive& primitive,
+                               int skin) {
+  tinygltf::Mesh mesh;
+  mesh.name = name;
+  mesh.primitives.push_back(primitive);
+  model.meshes.push_back(mesh);
+  const int node = add_node(name);
+  model.nodes[node].mesh = static_cast<int>(model.meshes.size()) - 1;
+  model.nodes[node].skin = skin;
+  return node;
+}
+
 }  // namespace skinbake::authoring

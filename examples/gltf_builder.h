@@ -36,6 +36,12 @@ struct GltfBuilder {
   int add_node(const std::string& name,
                int parent = -1);  // appends to parent's children (or scene 0)
 
+  // A skin over `joints` (node indices) with one inverse bind matrix each; returns its index.
+  int add_skin(const std::vector<int>& joints, const std::vector<glm::mat4>& inverse_binds);
+  // A mesh of one primitive, and a root node instancing it (skinned when skin >= 0); returns the
+  // node index.
+  int add_mesh_node(const std::string& name, const tinygltf::Primitive& primitive, int skin = -1);
+
   // Writes .gltf (buffers embedded as data URIs) or .glb; images are embedded unless told not
   // to (then they stay references to their `uri`). Throws std::runtime_error on failure.
   void write(const std::string& path, bool binary = false, bool embed_images = true);

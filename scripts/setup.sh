@@ -15,6 +15,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   glslang-tools
   help2man dpkg-dev file
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -22,12 +22,9 @@ GltfBuilder valid_rig() {
   const int root = b.add_node("root");
   const int child = b.add_node("child", root);
   b.model.nodes[child].translation = {0, 1, 0};
-  tinygltf::Skin skin;
-  skin.joints = {root, child};
   glm::mat4 ib1(1.0f);
   ib1[3] = glm::vec4(0, -1, 0, 1);
-  skin.inverseBindMatrices = b.add_mat4({glm::mat4(1.0f), ib1});
-  b.model.skins.push_back(skin);
+  const int skin = b.add_skin({root, child}, {glm::mat4(1.0f), ib1});
   tinygltf::Primitive prim;
   prim.attributes["POSITION"] = b.add_vec3({{0, 0, 0}, {1, 1, 0}, {0, 2, 0}}, true);
   prim.attributes["JOINTS_0"] = b.add_joints_u8({{0, 0, 0, 0}, {0, 1, 0, 0}, {1, 0, 0, 0}});
@@ -39,7 +36,7 @@ GltfBuilder valid_rig() {
   b.model.meshes.push_back(mesh);
   const int node = b.add_node("skinned");
   b.model.nodes[node].mesh = 0;
-  b.model.nodes[node].skin = 0;
+  b.model.nodes[node].skin = skin;
   tinygltf::Animation anim;
   tinygltf::AnimationSampler sampler;
   sampler.input = b.add_floats({0.0f, 1.0f});
