@@ -127,14 +127,19 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
 std::optional<std::string> check_image_file(const std::filesystem::path& path, int width,
                                             int height) {
   auto in = OIIO::ImageInput::open(path.string());
-  if (!in) return "does not decode";
+  if (!in) {
+    (void)OIIO::geterror();
+    return "does not decode";
+  }
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width != width || spec.height != height)
     return fmt::format("is {}x{}, not {}x{}", spec.width, spec.height, width, height);
   if (spec.nchannels < 1 || spec.nchannels > 16) return "has an impossible channel count";
   std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
+    (void)in->geterror();  // collected, so that OpenImageIO does not hold it past the input
     return "does not decode to the end";
+  }
   return std::nullopt;
 }
 

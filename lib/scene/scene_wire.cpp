@@ -29,6 +29,9 @@ struct Writer {
   template <typename T>
   requires kRaw<T>
   void put(const T& value) { out.append(reinterpret_cast<const char*>(&value), sizeof(T)); }
+  void raw(const void* data, size_t size) {
+    if (size > 0) out.append(static_cast<const char*>(data), size);  // data() may be null
+  }
   void put(const std::string& s) {
     put<std::uint64_t>(s.size());
     out.append(s);
@@ -37,7 +40,7 @@ struct Writer {
   void put(const std::vector<T>& v) {
     put<std::uint64_t>(v.size());
     if constexpr (kRaw<T>)
-      out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+      raw(v.data(), v.size() * sizeof(T));
     else
       for (const T& item : v) put(item);
   }
@@ -78,6 +81,7 @@ struct Reader {
   const std::string& in;
   size_t at = 0;
   void bytes(void* to, size_t n) {
+    if (n == 0) return;  // an empty vector's data() may be null, which memcpy must not see
     if (n > in.size() - at) throw std::runtime_error("scene stream ends early");
     std::memcpy(to, in.data() + at, n);
     at += n;
