@@ -1,6 +1,7 @@
 #include "import/collada_file.h"
 
 #include <map>
+#include <new>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -109,6 +110,7 @@ void check_structure(const std::string& path, const pugi::xml_node& root) {
 ColladaFile read_collada_file(const std::string& path) {
   pugi::xml_document doc;
   const pugi::xml_parse_result parsed = doc.load_file(path.c_str());
+  if (parsed.status == pugi::status_out_of_memory) throw std::bad_alloc();  // a budget, not XML
   if (!parsed)
     throw InputError(
         fmt::format("{}: malformed XML at byte {}: {}", path, parsed.offset, parsed.description()));

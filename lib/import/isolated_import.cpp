@@ -52,6 +52,17 @@ std::string read_all(int fd) {
   return bytes;
 }
 
+// Address space mapped by this process now (/proc/self/statm, in pages).
+std::size_t mapped_bytes() {
+  std::FILE* statm = std::fopen("/proc/self/statm", "r");
+  unsigned long pages = 0;
+  if (statm) {
+    if (std::fscanf(statm, "%lu", &pages) != 1) pages = 0;
+    std::fclose(statm);
+  }
+  return static_cast<std::size_t>(pages) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+}
+
 // The child: limits, import, then 'S' + scene or 'E' + message on the pipe.
 [[noreturn]] void run_child(int fd, const std::function<Scene(Diagnostics&)>& import,
                             const ImportLimits& limits) {
@@ -59,7 +70,10 @@ std::string read_all(int fd) {
   const rlimit cpu_limit{cpu, cpu + 1};
   setrlimit(RLIMIT_CPU, &cpu_limit);
 #ifndef SKINBAKE_ASAN
-  const rlimit memory{limits.memory_bytes, limits.memory_bytes};
+  // The budget comes on top of what the process already maps (its libraries alone, OpenImageIO's
+  // dependencies among them, take hundreds of MiB of address space).
+  const rlim_t budget = static_cast<rlim_t>(mapped_bytes() + limits.memory_bytes);
+  const rlimit memory{budget, budget};
   setrlimit(RLIMIT_AS, &memory);
 #endif
   std::string message;

@@ -16,8 +16,9 @@
 namespace skinbake {
 
 struct ImportLimits {
-  std::size_t memory_bytes = 0;  // address space of the child; 0 = default_import_memory()
-  double cpu_seconds = 120.0;    // CPU time of the child
+  // Address space the child may add to what the process maps already; 0 = default_import_memory().
+  std::size_t memory_bytes = 0;
+  double cpu_seconds = 120.0;  // CPU time of the child
 };
 
 // A quarter of the machine's physical memory (at least 1 GiB), or SKINBAKE_MAX_MEMORY (MiB).

@@ -1,6 +1,7 @@
 // Picks the importer for an asset by its file extension.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "core/diagnostics.h"
@@ -12,6 +13,9 @@ struct LoadOptions {
   // Strict loads throw on the data problems collected in Scene::report.errors (what every
   // command that skins needs); `info` loads leniently so that it can list them all.
   bool strict = true;
+  // Address-space budget of the sandboxed importer (import/isolated_import.h) in bytes;
+  // 0 = default_import_memory().
+  std::size_t max_memory = 0;
 };
 
 // Loads an asset (.gltf, .glb; .dae, .fbx and the rest through Assimp) into the neutral scene

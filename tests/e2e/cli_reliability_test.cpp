@@ -227,6 +227,15 @@ TEST(CliReliability, NumericBoundsAndUsageErrorsAreOneLineWithNoOutput) {
   EXPECT_FALSE(std::filesystem::exists(dir / "x.pc2.json"));
 }
 
+TEST(CliReliability, MaxMemoryBudgetsTheImporter) {
+  const std::string rig = (test::source_dir() / "tests/data/three_joint_rig.dae").string();
+  const auto ok = run_skinbake({"info", rig, "--max-memory", "64"});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  const auto bad = run_skinbake({"info", rig, "--max-memory", "10"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--max-memory"), std::string::npos) << bad.err;
+}
+
 TEST(CliReliability, BytesFromAFileAreEscapedNotEchoed) {
   test::TempDir dir;
   std::string junk = "\x01\x02\xff\xfe{\x1b[31m red \xc3\x28";
