@@ -45,11 +45,17 @@ TEST(IsolatedImport, ASceneAndItsWarningsComeBack) {
 }
 
 TEST(IsolatedImport, ACrashIsAnInputError) {
-  EXPECT_EQ(failure([](Diagnostics&) -> Scene {
-              std::raise(SIGSEGV);
-              return {};
-            }),
-            "asset.dae: the test importer failed on it: it crashed (SIGSEGV)");
+  const std::string message = failure([](Diagnostics&) -> Scene {
+    std::raise(SIGSEGV);
+    return {};
+  });
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer catches the SIGSEGV itself, reports and aborts.
+  EXPECT_EQ(message.rfind("asset.dae: the test importer failed on it: it crashed (SIGABRT", 0), 0u)
+      << message;
+#else
+  EXPECT_EQ(message, "asset.dae: the test importer failed on it: it crashed (SIGSEGV)");
+#endif
 }
 
 TEST(IsolatedImport, AnAbortCarriesTheImportersLastWords) {
