@@ -146,9 +146,13 @@ Scene import_isolated(const std::string& path, const std::string& importer,
   const std::string failed = fmt::format("{}: the {} importer failed on it: ", path, importer);
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
-    if (sig == SIGXCPU || sig == SIGKILL)
+    if (sig == SIGXCPU)
       throw InputError(failed +
                        fmt::format("it used up its {:g} s of CPU time", limits.cpu_seconds));
+    if (sig == SIGKILL)  // the CPU limit's hard stop, or the kernel's out-of-memory killer
+      throw InputError(failed + fmt::format("it was killed (SIGKILL: past its {:g} s of CPU time, "
+                                            "or the machine ran out of memory)",
+                                            limits.cpu_seconds));
     const char* name = sigabbrev_np(sig);
     throw InputError(failed + fmt::format("it crashed ({}{})",
                                           name ? fmt::format("SIG{}", name) : std::to_string(sig),
@@ -171,7 +175,7 @@ Scene import_isolated(const std::string& path, const std::string& importer,
       throw InputError(bytes.substr(1));
     case 'M':
       throw InputError(failed + fmt::format("it needed more than its {} MiB of memory "
-                                            "(SKINBAKE_MAX_MEMORY raises the budget)",
+                                            "(--max-memory raises the budget)",
                                             limits.memory_bytes >> 20));
     default:
       throw InputError(failed + bytes.substr(1));

@@ -96,7 +96,7 @@ TEST(IsolatedImport, RunawayMemoryIsStoppedAtTheBudget) {
       limits);
   EXPECT_EQ(message,
             "asset.dae: the test importer failed on it: it needed more than its 256 MiB of memory "
-            "(SKINBAKE_MAX_MEMORY raises the budget)");
+            "(--max-memory raises the budget)");
 }
 #endif
 
