@@ -52,6 +52,7 @@ std::string read_all(int fd) {
   return bytes;
 }
 
+#ifndef SKINBAKE_ASAN
 // Address space mapped by this process now (/proc/self/statm, in pages).
 std::size_t mapped_bytes() {
   std::FILE* statm = std::fopen("/proc/self/statm", "r");
@@ -62,6 +63,7 @@ std::size_t mapped_bytes() {
   }
   return static_cast<std::size_t>(pages) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
 }
+#endif
 
 // The child: limits, import, then 'S' + scene or 'E' + message on the pipe.
 [[noreturn]] void run_child(int fd, const std::function<Scene(Diagnostics&)>& import,
