@@ -79,15 +79,24 @@ glm::dvec4 slerp(glm::dvec4 a, glm::dvec4 b, double s) {
                          std::sin(theta));
 }
 
-glm::dvec4 cubic(const Channel& channel, const KeySpan& span) {
-  const double dt = double(channel.times[span.k1]) - channel.times[span.k];
-  const glm::dvec4 v0 = glm::dvec4(channel.values[3 * span.k + 1]);
-  const glm::dvec4 b0 = glm::dvec4(channel.values[3 * span.k + 2]);  // out-tangent of k
-  const glm::dvec4 a1 = glm::dvec4(channel.values[3 * span.k1]);     // in-tangent of k + 1
-  const glm::dvec4 v1 = glm::dvec4(channel.values[3 * span.k1 + 1]);
-  const double s = span.s, s2 = s * s, s3 = s2 * s;
+// glTF's cubic Hermite spline between keys k and k1 (SPEC.md): v0, v1 their values, b0 the
+// out-tangent of k, a1 the in-tangent of k1, dt the key interval, s in [0, 1].
+template <typename T>
+T hermite(const T& v0, const T& b0, const T& v1, const T& a1, double dt, double s) {
+  const double s2 = s * s, s3 = s2 * s;
   return (2 * s3 - 3 * s2 + 1) * v0 + dt * (s3 - 2 * s2 + s) * b0 + (-2 * s3 + 3 * s2) * v1 +
          dt * (s3 - s2) * a1;
+}
+
+double key_interval(const Channel& channel, const KeySpan& span) {
+  return double(channel.times[span.k1]) - channel.times[span.k];
+}
+
+glm::dvec4 cubic(const Channel& channel, const KeySpan& span) {
+  return hermite(glm::dvec4(channel.values[3 * span.k + 1]),
+                 glm::dvec4(channel.values[3 * span.k + 2]),
+                 glm::dvec4(channel.values[3 * span.k1 + 1]),
+                 glm::dvec4(channel.values[3 * span.k1]), key_interval(channel, span), span.s);
 }
 
 glm::dmat4 matrix_key(const Channel& channel, size_t k) {
@@ -151,13 +160,11 @@ std::vector<double> sample_weights_channel(const Channel& channel, double t) {
     for (size_t i = 0; i < n; ++i)
       out[i] = value(span.k, i) + span.s * (value(span.k1, i) - value(span.k, i));
   } else {
-    const double dt = double(channel.times[span.k1]) - channel.times[span.k];
-    const double s = span.s, s2 = s * s, s3 = s2 * s;
+    const double dt = key_interval(channel, span);
     for (size_t i = 0; i < n; ++i) {
       const double b0 = channel.weights[span.k * per_key + 2 * n + i];  // out-tangent of k
       const double a1 = channel.weights[span.k1 * per_key + i];         // in-tangent of k + 1
-      out[i] = (2 * s3 - 3 * s2 + 1) * value(span.k, i) + dt * (s3 - 2 * s2 + s) * b0 +
-               (-2 * s3 + 3 * s2) * value(span.k1, i) + dt * (s3 - s2) * a1;
+      out[i] = hermite(value(span.k, i), b0, value(span.k1, i), a1, dt, span.s);
     }
   }
   return out;
