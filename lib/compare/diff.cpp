@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <set>
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include "cache/cache_reader.h"
@@ -34,34 +34,11 @@ bool is_cache(const std::filesystem::path& p) {
   return e == ".pc2" || e == ".mdd" || e == ".npy" || e == ".obj";
 }
 
-struct Pixels {
-  int width = 0, height = 0, channels = 0;
-  std::vector<float> data;
-};
-
-Pixels read_pixels(const std::filesystem::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in)
-    throw InputError(fmt::format("{}: unreadable image: {}", path.string(), OIIO::geterror()));
-  const OIIO::ImageSpec& spec = in->spec();
-  // A header can declare any size: refuse what no skinbake render can be (16384^2, 5 channels)
-  // before allocating for it.
-  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 ||
-      spec.nchannels < 1 || spec.nchannels > 16)
-    throw InputError(fmt::format("{}: declares a {}x{}x{} image, beyond 16384x16384x16",
-                                 path.string(), spec.width, spec.height, spec.nchannels));
-  Pixels p{spec.width, spec.height, spec.nchannels, {}};
-  p.data.resize(size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, p.data.data()))
-    throw InputError(fmt::format("{}: unreadable image: {}", path.string(), in->geterror()));
-  return p;
-}
-
 void diff_image(FileDiff& d, const std::filesystem::path& expected,
                 const std::filesystem::path& actual, const DiffOptions& o,
                 const std::filesystem::path& diff_dir) {
   d.kind = "image";
-  const Pixels a = read_pixels(expected), b = read_pixels(actual);
+  const FileImage a = read_image_file(expected), b = read_image_file(actual);
   if (a.width != b.width || a.height != b.height || a.channels != b.channels) {
     d.verdict = Verdict::kFail;
     d.reason = fmt::format("size differs: expected {}x{}x{}, actual {}x{}x{}", a.width, a.height,

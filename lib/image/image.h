@@ -15,6 +15,12 @@ struct Image {
 };
 
 // 8-bit RGBA straight from a file, for textures.
+// An image file's pixels as floats, every channel it has (what `diff` compares).
+struct FileImage {
+  int width = 0, height = 0, channels = 0;
+  std::vector<float> data;  // width * height * channels, as stored
+};
+
 struct DecodedImage {
   int width = 0, height = 0;
   std::vector<std::uint8_t> rgba;  // width * height * 4, as stored (sRGB for colour textures)

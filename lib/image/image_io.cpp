@@ -124,21 +124,39 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
   return WrittenFile{encoded.size(), sha256_hex(encoded.data(), encoded.size())};
 }
 
+namespace {
+
+// A header can declare any size: refuse what no skinbake render can be before allocating for it.
+void check_declared_size(const OIIO::ImageSpec& spec, const std::string& what) {
+  if (spec.width < 1 || spec.height < 1 || spec.width > kMaxImageSize ||
+      spec.height > kMaxImageSize || spec.nchannels < 1 || spec.nchannels > 16)
+    throw InputError(fmt::format("{}: declares a {}x{}x{} image, beyond {}x{}x16", what, spec.width,
+                                 spec.height, spec.nchannels, kMaxImageSize, kMaxImageSize));
+}
+
+}  // namespace
+
+FileImage read_image_file(const std::filesystem::path& path) {
+  auto in = OIIO::ImageInput::open(path.string());
+  if (!in)
+    throw InputError(fmt::format("{}: unreadable image: {}", path.string(), OIIO::geterror()));
+  const OIIO::ImageSpec& spec = in->spec();
+  check_declared_size(spec, path.string());
+  FileImage image{spec.width, spec.height, spec.nchannels, {}};
+  image.data.resize(size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data()))
+    throw InputError(fmt::format("{}: unreadable image: {}", path.string(), in->geterror()));
+  return image;
+}
+
 std::optional<std::string> check_image_file(const std::filesystem::path& path, int width,
                                             int height) {
-  auto in = OIIO::ImageInput::open(path.string());
-  if (!in) {
-    (void)OIIO::geterror();
-    return "does not decode";
-  }
-  const OIIO::ImageSpec& spec = in->spec();
-  if (spec.width != width || spec.height != height)
-    return fmt::format("is {}x{}, not {}x{}", spec.width, spec.height, width, height);
-  if (spec.nchannels < 1 || spec.nchannels > 16) return "has an impossible channel count";
-  std::vector<float> pixels(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);
-  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) {
-    (void)in->geterror();  // collected, so that OpenImageIO does not hold it past the input
-    return "does not decode to the end";
+  try {
+    const FileImage image = read_image_file(path);
+    if (image.width != width || image.height != height)
+      return fmt::format("is {}x{}, not {}x{}", image.width, image.height, width, height);
+  } catch (const InputError& e) {
+    return e.what();
   }
   return std::nullopt;
 }
@@ -157,11 +175,7 @@ DecodedImage decode_texture(const TextureImage& texture, const std::string& what
     throw InputError(fmt::format("{}: texture cannot be decoded: {}", what, OIIO::geterror()));
   const OIIO::ImageSpec& spec = in->spec();
   DecodedImage image;
-  // A texture header can declare any size: refuse one beyond 16384^2 before allocating.
-  if (spec.width < 1 || spec.height < 1 || spec.width > 16384 || spec.height > 16384 ||
-      spec.nchannels < 1 || spec.nchannels > 16)
-    throw InputError(fmt::format("{}: texture declares a {}x{}x{} image, beyond 16384x16384x16",
-                                 what, spec.width, spec.height, spec.nchannels));
+  check_declared_size(spec, what + ": texture");
   image.width = spec.width;
   image.height = spec.height;
   std::vector<std::uint8_t> data(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);

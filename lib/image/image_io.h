@@ -32,6 +32,14 @@ struct WrittenFile {
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
                         bool with_depth);
 
+// The largest image skinbake renders, and so reads back (per side).
+inline constexpr int kMaxImageSize = 16384;
+
+// Reads every pixel of an image file as floats. Throws InputError naming the file when it does
+// not open, does not decode to its end, or declares a size beyond kMaxImageSize per side or 16
+// channels (checked before anything is allocated for it).
+FileImage read_image_file(const std::filesystem::path& path);
+
 // Why the image file at `path` is not a complete width x height image (it does not open, has
 // another size, or does not decode to its end), or nullopt when it is.
 std::optional<std::string> check_image_file(const std::filesystem::path& path, int width,

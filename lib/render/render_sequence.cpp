@@ -83,10 +83,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     selection = FrameSelection{std::nullopt, frame_range(0.0, options.fps, "0")};
   const FrameRange& range = selection.range;
   const RenderSettings& settings = options.settings;
-  if (settings.width < 1 || settings.height < 1 || settings.width > 16384 ||
-      settings.height > 16384)
-    throw InputError(
-        fmt::format("--size {}x{} is outside 1x1 .. 16384x16384", settings.width, settings.height));
+  if (settings.width < 1 || settings.height < 1 || settings.width > kMaxImageSize ||
+      settings.height > kMaxImageSize)
+    throw InputError(fmt::format("--size {}x{} is outside 1x1 .. {}x{}", settings.width,
+                                 settings.height, kMaxImageSize, kMaxImageSize));
   std::error_code ec;
   std::filesystem::create_directories(options.output_dir, ec);
   if (!std::filesystem::is_directory(options.output_dir))
