@@ -8,6 +8,7 @@ add_executable(skinbake
   weights_command.cpp
   diff_command.cpp
   frame_options.cpp
+  memory_option.cpp
   bash_completion.cpp
   printable.cpp
 )

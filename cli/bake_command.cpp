@@ -71,7 +71,7 @@ RunFunction add_bake_command(CLI::App& app) {
     bake_options.gl = GlOptions{parse_gl_backend(options->gl), options->device};
 
     Diagnostics diagnostics;
-    const Scene scene = load_scene(options->asset, diagnostics, load_options(options->frames));
+    const Scene scene = load_scene(options->asset, diagnostics);
     if (!options->quiet)
       for (const std::string& w : diagnostics.warnings)
         std::cerr << "skinbake: warning: " << printable(w) << "\n";

@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "compare/diff.h"
 #include "core/error.h"
+#include "memory_option.h"
 
 namespace skinbake::cli {
 
@@ -118,6 +119,7 @@ RunFunction add_diff_command(CLI::App& app) {
   cmd->add_option("expected", o->expected, "Golden file or folder")->required();
   cmd->add_option("actual", o->actual, "File or folder to check")->required();
   add_diff_options(*cmd, o->diff);
+  add_memory_option(*cmd);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     return report_diff(diff_paths(o->expected, o->actual, o->diff.options, o->diff.diff_dir),

@@ -1,5 +1,7 @@
 #include "frame_options.h"
 
+#include "memory_option.h"
+
 namespace skinbake::cli {
 
 void add_frame_options(CLI::App& cmd, FrameOptions& options) {
@@ -9,9 +11,7 @@ void add_frame_options(CLI::App& cmd, FrameOptions& options) {
       ->capture_default_str();
   cmd.add_option("--frames", options.frames,
                  "Inclusive frame range A-B, or one frame A (default: 0 to the last key)");
-  cmd.add_option("--max-memory", options.max_memory_mib,
-                 "Memory budget of the COLLADA/FBX importer, MiB (default: a quarter of the RAM)")
-      ->check(CLI::Range(std::size_t(64), std::size_t(1) << 24));
+  add_memory_option(cmd);
 }
 
 }  // namespace skinbake::cli

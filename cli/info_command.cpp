@@ -34,8 +34,7 @@ RunFunction add_info_command(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     Diagnostics diagnostics;
     // Lenient load: list every data problem instead of stopping at the first.
-    const Scene scene =
-        load_scene(options->asset, diagnostics, load_options(options->frames, /*strict=*/false));
+    const Scene scene = load_scene(options->asset, diagnostics, LoadOptions{/*strict=*/false});
     const FrameSelection selection = select_frames(scene, options->frames);
     const nlohmann::json info = scene_info(scene, diagnostics, selection);
     std::cout << (options->json ? info.dump(2) + "\n" : format_scene_info(info)) << std::flush;

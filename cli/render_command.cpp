@@ -36,7 +36,7 @@ RunFunction add_render_command(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     RenderSequenceOptions options = to_sequence_options(o->render);
     Diagnostics diagnostics;
-    const Scene scene = load_scene(o->render.asset, diagnostics, load_options(o->render.frames));
+    const Scene scene = load_scene(o->render.asset, diagnostics);
     if (o->weights_pass) {
       if (o->joint.empty()) throw InputError("--weights-pass needs --joint INDEX|NAME");
       const WeightMode mode = parse_weight_mode(o->mode);

@@ -42,7 +42,7 @@ RunFunction add_weights_command(CLI::App& app) {
     RenderSequenceOptions options = to_sequence_options(o->render);
     const WeightMode mode = parse_weight_mode(o->mode);
     Diagnostics diagnostics;
-    const Scene scene = load_scene(o->render.asset, diagnostics, load_options(o->render.frames));
+    const Scene scene = load_scene(o->render.asset, diagnostics);
     const int joint = find_joint(scene, o->skin, o->joint);
     const auto colors = std::make_shared<WeightColors>(weight_colors(scene, o->skin, joint, mode));
     options.settings.vertex_colors = colors->per_mesh;

@@ -24,6 +24,7 @@ add_custom_command(
 
 # libskinbake: scene model, importers, animation sampling, skinning, reports.
 add_library(skinbake_lib STATIC
+  core/memory_budget.cpp
   core/sha256.cpp
   core/stop_signal.cpp
   scene/scene.cpp

@@ -6,6 +6,8 @@
 # `build-fuzz/tests/fuzz/<harness> -minimize_crash=1 FILE`, fix it where the data is read, and
 # commit the input under tests/fuzz/regressions/<harness>/ (replayed by CTest).
 # Usage: scripts/fuzz.sh [SECONDS]
+#   FUZZ_HARNESSES="fuzz_gltf ..."  run only these
+#   FUZZ_PARALLEL=1                 run the harnesses side by side instead of one after another
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -14,7 +16,7 @@ build=${FUZZ_BUILD_DIR:-build-fuzz}
 CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DSKINBAKE_FUZZ=ON -DSKINBAKE_BUILD_TESTS=OFF -DSKINBAKE_BUILD_BENCH=OFF -DSKINBAKE_WERROR=OFF \
   >/dev/null
-harnesses=(fuzz_gltf fuzz_collada_file fuzz_collada_import fuzz_cache_reader fuzz_image_reader)
+read -r -a harnesses <<<"${FUZZ_HARNESSES:-fuzz_gltf fuzz_collada_file fuzz_collada_import fuzz_cache_reader fuzz_image_reader}"
 cmake --build "$build" --target skinbake "${harnesses[@]}"
 
 # Seeds (rebuilt each run; libFuzzer adds what it finds beside them).
@@ -29,6 +31,8 @@ if [ -d ../shared/assets ]; then
   find ../shared/assets/collada -name '*.dae' -size -1M -exec cp {} "$seeds/collada/" \; 2>/dev/null || true
 fi
 export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1
+# Each input goes through a file (the readers take paths): keep those writes in memory.
+[ -d /dev/shm ] && [ -w /dev/shm ] && export TMPDIR=/dev/shm
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 i=0
@@ -50,25 +54,37 @@ for format in png exr tif jpg; do  # the first byte picks the extension (fuzz_im
   i=$((i + 1))
 done
 
-status=0
-for harness in "${harnesses[@]}"; do
+run_harness() {
+  local harness=$1 seed dict
   case $harness in
     fuzz_gltf) seed=gltf dict=tests/fuzz/dictionaries/gltf.dict ;;
     fuzz_collada_*) seed=collada dict=tests/fuzz/dictionaries/collada.dict ;;
     fuzz_cache_reader) seed=cache dict= ;;
     fuzz_image_reader) seed=image dict= ;;
   esac
-  corpus=$build/corpus/$harness findings=$build/findings/$harness
+  local corpus=$build/corpus/$harness findings=$build/findings/$harness status=0
   mkdir -p "$corpus" "$findings"
-  echo "== $harness: ${seconds}s"
   if ! "$build/tests/fuzz/$harness" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3072 \
       -max_len=262144 -print_final_stats=1 ${dict:+-dict=$dict} \
       -artifact_prefix="$findings/" "$corpus" "$seeds/$seed" 2>"$build/$harness.log"; then
     status=1
   fi
-  grep -E "^stat::number_of_executed_units|Done [0-9]+ runs" "$build/$harness.log" || true
-  if ls "$findings"/crash-* "$findings"/leak-* "$findings"/timeout-* "$findings"/oom-* >/dev/null 2>&1; then
-    echo "FINDINGS in $findings:"; ls "$findings"; status=1
-  fi
-done
+  {
+    echo "== $harness: ${seconds}s"
+    grep -E "^stat::number_of_executed_units|Done [0-9]+ runs" "$build/$harness.log" || true
+    if ls "$findings"/crash-* "$findings"/leak-* "$findings"/timeout-* "$findings"/oom-* >/dev/null 2>&1; then
+      echo "FINDINGS in $findings:"; ls "$findings"; status=1
+    fi
+  }
+  return $status
+}
+
+status=0
+if [ -n "${FUZZ_PARALLEL:-}" ]; then
+  pids=()
+  for harness in "${harnesses[@]}"; do run_harness "$harness" & pids+=($!); done
+  for pid in "${pids[@]}"; do wait "$pid" || status=1; done
+else
+  for harness in "${harnesses[@]}"; do run_harness "$harness" || status=1; done
+fi
 exit $status

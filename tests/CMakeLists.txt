@@ -15,9 +15,11 @@ target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authori
                       PkgConfig::OpenImageIO)
 
 set(UNIT_TESTS
+  unit/core_memory_budget_test.cpp
   unit/scene_test.cpp
   unit/scene_scene_wire_test.cpp
   unit/import_isolated_import_test.cpp
+  unit/cache_cache_reader_test.cpp
   unit/cache_cache_writer_test.cpp
   unit/import_assimp_import_test.cpp
   unit/import_collada_file_test.cpp
@@ -52,3 +54,13 @@ gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)
 # The Debian package, the unpacked install and the container's runtime stage (tests/package).
 add_test(NAME Package.DebBuildsInstallsAndRuns
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# Sanitizer builds: the leak check survives threads holding dynamic TLS at exit (tests/sanitizer).
+if(SKINBAKE_SANITIZE)
+  add_library(dynamic_tls_module MODULE sanitizer/dynamic_tls_module.cpp)
+  add_executable(dynamic_tls_leak_check sanitizer/dynamic_tls_leak_check.cpp)
+  target_link_libraries(dynamic_tls_leak_check PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+  add_test(NAME Sanitizer.LeakCheckSurvivesDynamicTls
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/dynamic_tls_test.sh
+                   $<TARGET_FILE:dynamic_tls_leak_check> $<TARGET_FILE:dynamic_tls_module>)
+endif()

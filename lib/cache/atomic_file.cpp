@@ -6,7 +6,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <regex>
 
 #include <fmt/format.h>
 
@@ -58,16 +57,33 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+namespace {
+
+// The pid in a temporary's name `.NAME.skinbake-PID.tmp`, or -1 when `name` is not one (names in
+// the folder are anyone's: parsed by hand, every length bounded).
+long temporary_owner(const std::string& name) {
+  static const std::string kMarker = ".skinbake-", kSuffix = ".tmp";
+  if (name.size() < 2 + kMarker.size() + 1 + kSuffix.size() || name[0] != '.' ||
+      name.compare(name.size() - kSuffix.size(), kSuffix.size(), kSuffix) != 0)
+    return -1;
+  const size_t marker = name.rfind(kMarker, name.size() - kSuffix.size());
+  if (marker == std::string::npos || marker < 2) return -1;
+  const std::string digits =
+      name.substr(marker + kMarker.size(), name.size() - kSuffix.size() - marker - kMarker.size());
+  if (digits.empty() || digits.size() > 9 ||
+      digits.find_first_not_of("0123456789") != std::string::npos)
+    return -1;
+  return std::stol(digits);
+}
+
+}  // namespace
+
 int remove_stale_temporaries(const std::filesystem::path& folder) {
-  static const std::regex pattern(R"(\..+\.skinbake-([0-9]+)\.tmp)");
   int removed = 0;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(folder.empty() ? "." : folder, ec)) {
-    std::smatch m;
-    const std::string name = entry.path().filename().string();
-    if (!std::regex_match(name, m, pattern)) continue;
-    const long pid = std::stol(m[1].str());
-    if (pid == getpid()) continue;
+    const long pid = temporary_owner(entry.path().filename().string());
+    if (pid <= 0 || pid == getpid()) continue;
     // kill(pid, 0) fails with ESRCH only when no such process exists.
     if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
       std::error_code rm;

@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -19,6 +19,33 @@ std::string slurp(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+// (frames, points) from an NPY header's "'shape': (F, P, 3)", or nullopt. By hand, not std::regex:
+// libstdc++'s regex recurses per character and overflows the stack on a long run of digits
+// (found by fuzz_cache_reader).
+std::optional<std::pair<long long, long long>> npy_shape(const std::string& header) {
+  const std::string key = "'shape': (";
+  size_t at = header.find(key);
+  if (at == std::string::npos) return std::nullopt;
+  at += key.size();
+  auto number = [&](long long& out) {
+    const size_t begin = at;
+    while (at < header.size() && at - begin < 18 && header[at] >= '0' && header[at] <= '9') ++at;
+    if (at == begin || (at < header.size() && header[at] >= '0' && header[at] <= '9')) return false;
+    out = std::stoll(header.substr(begin, at - begin));
+    return true;
+  };
+  auto literal = [&](const char* text) {
+    const size_t n = std::strlen(text);
+    if (header.compare(at, n, text) != 0) return false;
+    at += n;
+    return true;
+  };
+  long long frames = 0, points = 0;
+  if (number(frames) && literal(", ") && number(points) && literal(", 3)"))
+    return std::make_pair(frames, points);
+  return std::nullopt;
 }
 
 std::uint32_t u32(const std::string& b, size_t at, bool big_endian) {
@@ -82,14 +109,13 @@ CacheData read_cache(const std::filesystem::path& path) {
       const size_t length =
           static_cast<unsigned char>(bytes.at(8)) | (static_cast<unsigned char>(bytes.at(9)) << 8);
       const std::string header = bytes.substr(10, length);
-      std::smatch m;
-      if (header.find("'<f4'") == std::string::npos ||
-          !std::regex_search(header, m, std::regex(R"('shape': \((\d+), (\d+), 3\))")))
+      const auto shape = npy_shape(header);
+      if (header.find("'<f4'") == std::string::npos || !shape)
         throw InputError(fmt::format("{}: not a float32 (frames, points, 3) array", path.string()));
-      const long long frames = std::stoll(m[1]), points = std::stoll(m[2]);
+      const auto [frames, points] = *shape;
       if (frames > INT32_MAX || points > INT32_MAX)
-        throw InputError(fmt::format("{}: shape ({}, {}, 3) is too large", path.string(), frames,
-                                     points));
+        throw InputError(
+            fmt::format("{}: shape ({}, {}, 3) is too large", path.string(), frames, points));
       return read_points(bytes, 10 + length, int(frames), int(points), false, path);
     }
     if (ext == ".obj") {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -12,6 +13,7 @@
 
 #include "cache/atomic_file.h"
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "core/sha256.h"
 
 namespace skinbake {
@@ -126,12 +128,31 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
 
 namespace {
 
-// A header can declare any size: refuse what no skinbake render can be before allocating for it.
-void check_declared_size(const OIIO::ImageSpec& spec, const std::string& what) {
+// A header can declare any size: refuse, before allocating, what no skinbake render can be,
+// what the memory budget cannot hold, and what the file is too small to decode to. Only PNG has a
+// hard bound on the last: deflate expands at most 1032:1 (zlib's technical details), and a PNG
+// row is one filter byte plus its samples.
+void check_declared_size(const OIIO::ImageInput& in, std::size_t encoded_bytes,
+                         std::size_t decoded_bytes_per_sample, const std::string& what) {
+  const OIIO::ImageSpec& spec = in.spec();
   if (spec.width < 1 || spec.height < 1 || spec.width > kMaxImageSize ||
       spec.height > kMaxImageSize || spec.nchannels < 1 || spec.nchannels > 16)
     throw InputError(fmt::format("{}: declares a {}x{}x{} image, beyond {}x{}x16", what, spec.width,
                                  spec.height, spec.nchannels, kMaxImageSize, kMaxImageSize));
+  const std::size_t samples = std::size_t(spec.width) * spec.height * spec.nchannels;
+  if (std::string(in.format_name()) == "png") {
+    constexpr std::size_t kMaxDeflateRatio = 1032;
+    const std::size_t raw = std::size_t(spec.height) *
+                            (1 + std::size_t(spec.width) * spec.nchannels * spec.format.size());
+    if (raw / kMaxDeflateRatio > encoded_bytes)
+      throw InputError(fmt::format(
+          "{}: declares a {}x{}x{} PNG image, which {} bytes cannot hold (deflate expands at most "
+          "{}:1)",
+          what, spec.width, spec.height, spec.nchannels, encoded_bytes, kMaxDeflateRatio));
+  }
+  check_memory_budget(
+      samples * decoded_bytes_per_sample,
+      fmt::format("{}: a {}x{}x{} image", what, spec.width, spec.height, spec.nchannels));
 }
 
 }  // namespace
@@ -140,8 +161,11 @@ FileImage read_image_file(const std::filesystem::path& path) {
   auto in = OIIO::ImageInput::open(path.string());
   if (!in)
     throw InputError(fmt::format("{}: unreadable image: {}", path.string(), OIIO::geterror()));
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  check_declared_size(*in, ec ? 0 : static_cast<std::size_t>(file_bytes), sizeof(float),
+                      path.string());
   const OIIO::ImageSpec& spec = in->spec();
-  check_declared_size(spec, path.string());
   FileImage image{spec.width, spec.height, spec.nchannels, {}};
   image.data.resize(size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data()))
@@ -173,9 +197,10 @@ DecodedImage decode_texture(const TextureImage& texture, const std::string& what
   auto in = OIIO::ImageInput::open(name, nullptr, &reader);
   if (!in)
     throw InputError(fmt::format("{}: texture cannot be decoded: {}", what, OIIO::geterror()));
+  // Per sample at most: one byte decoded, and four RGBA bytes for its pixel.
+  check_declared_size(*in, texture.encoded.size(), 5, what + ": texture");
   const OIIO::ImageSpec& spec = in->spec();
   DecodedImage image;
-  check_declared_size(spec, what + ": texture");
   image.width = spec.width;
   image.height = spec.height;
   std::vector<std::uint8_t> data(static_cast<size_t>(spec.width) * spec.height * spec.nchannels);

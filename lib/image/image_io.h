@@ -36,8 +36,9 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
 inline constexpr int kMaxImageSize = 16384;
 
 // Reads every pixel of an image file as floats. Throws InputError naming the file when it does
-// not open, does not decode to its end, or declares a size beyond kMaxImageSize per side or 16
-// channels (checked before anything is allocated for it).
+// not open, does not decode to its end, or declares a size beyond kMaxImageSize per side, 16
+// channels, the memory budget (core/memory_budget.h) or, for PNG, what its bytes can inflate to
+// (all checked before anything is allocated for it).
 FileImage read_image_file(const std::filesystem::path& path);
 
 // Why the image file at `path` is not a complete width x height image (it does not open, has

@@ -1,5 +1,6 @@
 #include "import/gltf_import.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <glm/gtx/matrix_decompose.hpp>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "import/gltf_accessor.h"
 #include "import/influence_packing.h"
 #include "import/input_file.h"
@@ -100,6 +102,7 @@ struct Importer {
   }
 
   void import_nodes();
+  void check_declared_sizes() const;
   void import_skins();
   void import_meshes();
   void import_primitive(const tinygltf::Mesh& mesh, int mesh_index, int prim_index, int scene_node,
@@ -197,6 +200,35 @@ void Importer::import_nodes() {
     for (int child : src.children) visit(child, index);
   };
   for (int root : roots) visit(root, -1);
+}
+
+// Accessors without a bufferView (zeros plus sparse values) can declare any count in a few bytes;
+// add up what the imported meshes and the clips would decode to before decoding any of it.
+void Importer::check_declared_sizes() const {
+  double bytes = 0;  // double: a hostile count times a component count must not wrap
+  auto add = [&](int accessor) {
+    if (accessor < 0 || accessor >= static_cast<int>(model.accessors.size())) return;
+    const tinygltf::Accessor& a = model.accessors[accessor];
+    bytes += static_cast<double>(a.count) * std::max(1, tinygltf::GetNumComponentsInType(a.type)) *
+             sizeof(float);
+  };
+  for (size_t g = 0; g < node_map.size(); ++g) {
+    const int mesh = model.nodes[g].mesh;
+    if (node_map[g] < 0 || mesh < 0 || mesh >= static_cast<int>(model.meshes.size())) continue;
+    for (const tinygltf::Primitive& prim : model.meshes[mesh].primitives) {
+      add(prim.indices);
+      for (const auto& [name, accessor] : prim.attributes) add(accessor);
+      for (const auto& target : prim.targets)
+        for (const auto& [name, accessor] : target) add(accessor);
+    }
+  }
+  for (const tinygltf::Animation& animation : model.animations)
+    for (const tinygltf::AnimationSampler& sampler : animation.samplers) {
+      add(sampler.input);
+      add(sampler.output);
+    }
+  check_memory_budget(static_cast<size_t>(std::min(bytes, 1e19)),
+                      fmt::format("{}: the meshes and clips it declares", path));
 }
 
 void Importer::import_skins() {
@@ -649,6 +681,7 @@ Scene import_gltf(const std::string& path, Diagnostics& diagnostics) {
   Importer importer{path, model, diagnostics, Scene{}, {}, {}};
   importer.scene.source = path;
   importer.import_nodes();
+  importer.check_declared_sizes();
   importer.import_skins();
   importer.import_images();
   importer.import_meshes();

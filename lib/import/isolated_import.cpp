@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "scene/scene_wire.h"
 
 // Sanitizer runtimes reserve terabytes of address space: an RLIMIT_AS would stop them, so under
@@ -99,22 +100,11 @@ std::size_t mapped_bytes() {
 
 }  // namespace
 
-std::size_t default_import_memory() {
-  if (const char* env = std::getenv("SKINBAKE_MAX_MEMORY")) {
-    char* end = nullptr;
-    const unsigned long long mib = std::strtoull(env, &end, 10);
-    if (end != env && *end == '\0' && mib > 0) return static_cast<std::size_t>(mib) << 20;
-  }
-  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  const std::size_t ram = pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * page : 0;
-  return std::max<std::size_t>(ram / 4, std::size_t(1) << 30);
-}
-
 Scene import_isolated(const std::string& path, const std::string& importer,
                       const std::function<Scene(Diagnostics&)>& import, Diagnostics& diagnostics,
                       const ImportLimits& given) {
   ImportLimits limits = given;
-  if (limits.memory_bytes == 0) limits.memory_bytes = default_import_memory();
+  if (limits.memory_bytes == 0) limits.memory_bytes = memory_budget();
   int fds[2];
   if (pipe(fds) != 0) return import(diagnostics);
   // What the importer prints (Assimp's assert messages) goes to a file, not the terminal: its

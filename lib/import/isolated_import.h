@@ -16,13 +16,10 @@
 namespace skinbake {
 
 struct ImportLimits {
-  // Address space the child may add to what the process maps already; 0 = default_import_memory().
+  // Address space the child may add to what the process maps already; 0 = memory_budget().
   std::size_t memory_bytes = 0;
   double cpu_seconds = 120.0;  // CPU time of the child
 };
-
-// A quarter of the machine's physical memory (at least 1 GiB), or SKINBAKE_MAX_MEMORY (MiB).
-std::size_t default_import_memory();
 
 // import(diagnostics) in a child; its InputError keeps its message; a signal, an exhausted limit
 // or any other failure becomes InputError naming `path` and `importer`. Warnings come back into

@@ -21,11 +21,8 @@ Scene load_scene(const std::string& path, Diagnostics& diagnostics, const LoadOp
     scene = import_gltf(path, diagnostics);
   } else if (ext == ".dae" || ext == ".zae" || ext == ".fbx" || is_assimp_extension(ext)) {
     // Assimp runs in a child process: a crash or a runaway in it is an input error, not ours.
-    ImportLimits limits;
-    limits.memory_bytes = options.max_memory;
     scene = import_isolated(
-        path, "Assimp", [&](Diagnostics& d) { return import_assimp(path, d); }, diagnostics,
-        limits);
+        path, "Assimp", [&](Diagnostics& d) { return import_assimp(path, d); }, diagnostics);
   } else {
     throw InputError(
         fmt::format("{}: unsupported asset type '{}' (supported: .gltf, .glb, .dae, .zae, .fbx and "

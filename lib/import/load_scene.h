@@ -13,9 +13,6 @@ struct LoadOptions {
   // Strict loads throw on the data problems collected in Scene::report.errors (what every
   // command that skins needs); `info` loads leniently so that it can list them all.
   bool strict = true;
-  // Address-space budget of the sandboxed importer (import/isolated_import.h) in bytes;
-  // 0 = default_import_memory().
-  std::size_t max_memory = 0;
 };
 
 // Loads an asset (.gltf, .glb; .dae, .fbx and the rest through Assimp) into the neutral scene

@@ -236,6 +236,48 @@ TEST(CliReliability, MaxMemoryBudgetsTheImporter) {
   EXPECT_NE(bad.err.find("--max-memory"), std::string::npos) << bad.err;
 }
 
+TEST(CliReliability, MaxMemoryBudgetsDeclaredSizes) {
+  test::TempDir dir;
+  // The tube with one morph target whose sparse accessor declares 10 M zero deltas (120 MB).
+  nlohmann::json j;
+  std::ifstream(kTube) >> j;
+  const int a = static_cast<int>(j["accessors"].size());
+  j["accessors"].push_back({{"componentType", 5126},
+                            {"type", "VEC3"},
+                            {"count", 10000000},
+                            {"sparse",
+                             {{"count", 1},
+                              {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
+                              {"values", {{"bufferView", 0}}}}}});
+  j["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", a}}};
+  const std::string declared = (dir / "declared.gltf").string();
+  std::ofstream(declared) << j.dump();
+  // Within the default budget the file gets as far as its real problem (the sparse indices are
+  // other data) ...
+  const auto within = run_skinbake({"info", declared});
+  EXPECT_EQ(within.exit_code, 2);
+  EXPECT_NE(within.err.find("morph target 0"), std::string::npos) << within.err;
+  EXPECT_EQ(within.err.find("memory budget"), std::string::npos) << within.err;
+  // ... and under --max-memory it is refused before that much is decoded.
+  const auto beyond = run_skinbake({"info", declared, "--max-memory", "64"});
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_NE(beyond.err.find("beyond the memory budget of 64 MiB (--max-memory)"), std::string::npos)
+      << beyond.err;
+
+  // diff's image reader checks the same budget (two 4096 x 2048 frames: 128 MiB of floats each).
+  const auto render = run_skinbake({"render", kTube, (dir / "frames").string(), "--size",
+                                    "4096x2048", "--frames", "0", "--msaa", "1", "--quiet"});
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  const std::string frame = (dir / "frames/frame_0000.png").string();
+  EXPECT_EQ(run_skinbake({"diff", frame, frame}).exit_code, 0);
+  // (diff reports an unreadable file as a failed comparison, exit 1, and names why.)
+  const auto diff = run_skinbake({"diff", frame, frame, "--max-memory", "64"});
+  EXPECT_EQ(diff.exit_code, 1);
+  EXPECT_NE(diff.out.find("a 4096x2048x4 image: needs 128 MiB, beyond the memory budget of 64 MiB"),
+            std::string::npos)
+      << diff.out;
+}
+
 TEST(CliReliability, BytesFromAFileAreEscapedNotEchoed) {
   test::TempDir dir;
   std::string junk = "\x01\x02\xff\xfe{\x1b[31m red \xc3\x28";

@@ -15,7 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
       channel.times = track.times;
       for (const glm::mat4& m : track.matrices)
         for (int c = 0; c < 4; ++c) channel.values.push_back(m[c]);
-      if (channel.values.size() == channel.times.size() * 4) skinbake::split_matrix_channel(channel);
+      if (channel.values.size() == channel.times.size() * 4)
+        skinbake::split_matrix_channel(channel);
     }
   } catch (const skinbake::Error&) {
   }

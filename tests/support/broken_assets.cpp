@@ -182,6 +182,24 @@ std::vector<BrokenAsset> broken_assets() {
          });
        },
        "run past the end of bufferView"},
+      {"DeclaredSizesBeyondTheMemoryBudget", "declared.gltf",
+       [](const std::filesystem::path& p) {
+         // 64 morph targets sharing one sparse accessor of 89 M zero deltas: a few hundred bytes
+         // declaring 68 GB of vertex data, refused before any of it is decoded.
+         write_edited(p, [](nlohmann::json& j) {
+           const int a = static_cast<int>(j["accessors"].size());
+           j["accessors"].push_back({{"componentType", 5126},
+                                     {"type", "VEC3"},
+                                     {"count", 89000000},
+                                     {"sparse",
+                                      {{"count", 1},
+                                       {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
+                                       {"values", {{"bufferView", 0}}}}}});
+           for (int t = 0; t < 64; ++t)
+             j["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", a}});
+         });
+       },
+       "the meshes and clips it declares: needs 65186 MiB, beyond the memory budget"},
       {"BufferViewPastItsBuffer", "view.gltf",
        [](const std::filesystem::path& p) {
          write_edited(p, [](nlohmann::json& j) { j["bufferViews"][0]["byteLength"] = 1 << 20; });

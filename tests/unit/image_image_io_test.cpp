@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "image/image_writer_pool.h"
 #include "render/render_sequence.h"
 #include "support/image_read.h"
@@ -59,6 +62,59 @@ TEST(ImageIo, FrameFileNames) {
   EXPECT_EQ(frame_file_name("shot%d_x", 12, ImageFormat::kExr), "shot12_x.exr");
   EXPECT_EQ(frame_file_name("%05d", 3, ImageFormat::kJpeg), "00003.jpg");
   EXPECT_EQ(frame_file_name("plain", 3, ImageFormat::kTiff), "plain_0003.tif");
+}
+
+// A PNG whose IHDR declares width x height RGBA8, with one IDAT chunk of `idat` bytes (valid
+// chunk CRCs, so that the reader gets as far as the declared size).
+std::string png_declaring(std::uint32_t width, std::uint32_t height, const std::string& idat) {
+  auto be32 = [](std::uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  };
+  auto chunk = [&](const std::string& type_and_data) {
+    std::uint32_t crc = 0xffffffffu;
+    for (unsigned char c : type_and_data) {
+      crc ^= c;
+      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    return be32(std::uint32_t(type_and_data.size() - 4)) + type_and_data + be32(~crc);
+  };
+  return std::string("\x89PNG\r\n\x1a\n", 8) +
+         chunk("IHDR" + be32(width) + be32(height) + std::string("\x08\x06\0\0\0", 5)) +
+         chunk("IDAT" + idat);
+}
+
+TEST(ImageIo, PngDeclaringMoreThanItsBytesCanInflateToIsRefusedBeforeDecoding) {
+  test::TempDir dir;
+  const auto path = dir / "huge.png";
+  // 16000 x 16000 x 4 bytes is within kMaxImageSize but needs at least 992 kB of deflate data.
+  std::ofstream(path, std::ios::binary) << png_declaring(16000, 16000, std::string(200, '\0'));
+  try {
+    read_image_file(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("declares a 16000x16000x4 PNG image, which 245 bytes "
+                                         "cannot hold"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ImageIo, ImageBeyondTheMemoryBudgetIsRefusedBeforeDecoding) {
+  test::TempDir dir;
+  const auto path = dir / "big.png";
+  write_image(path, ImageFormat::kPng, flat(0.5f, 4096, 2048), false);  // flat: deflates well
+  ASSERT_NO_THROW(read_image_file(path));
+  set_memory_budget(std::size_t(64) << 20);  // the floats need 128 MiB
+  try {
+    read_image_file(path);
+    set_memory_budget(0);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    set_memory_budget(0);
+    EXPECT_NE(std::string(e.what()).find("needs 128 MiB, beyond the memory budget of 64 MiB"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
