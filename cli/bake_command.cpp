@@ -13,7 +13,7 @@ namespace skinbake::cli {
 
 RunFunction add_bake_command(CLI::App& app) {
   struct Options {
-    std::string asset, output, format, space = "world", skinner = "gpu", gl = "auto",
+    std::string asset, output, format, space = "world", skinner = "auto", gl = "auto",
                                        skinning = "linear";
     FrameOptions frames;
     int device = -1;
@@ -43,7 +43,9 @@ RunFunction add_bake_command(CLI::App& app) {
                 "Also write skinned normals (NPY: a second array; OBJ: vn)");
   cmd->add_flag("--include-rigid", options->include_rigid,
                 "Append rigid (unskinned) meshes after the skinned ones");
-  cmd->add_option("--skinner", options->skinner, "gpu (offscreen GL) or cpu (the reference)")
+  cmd->add_option("--skinner", options->skinner,
+                  "auto (GPU on a hardware GL driver, else cpu), gpu (offscreen GL), cpu (the fast "
+                  "CPU skinner) or reference (the double-precision CPU reference)")
       ->capture_default_str();
   cmd->add_option("--skinning", options->skinning,
                   "linear (linear blend) or dq (dual quaternion: keeps the volume of bent joints)")
@@ -85,6 +87,8 @@ RunFunction add_bake_command(CLI::App& app) {
                                  });
     if (!options->check.expected.empty()) return code;
     if (options->verbose) {
+      std::cerr << fmt::format("skinbake: skinner {} ({})\n", skinner_name(report.skinner),
+                               report.skinner_reason);
       if (report.gl)
         std::cerr << fmt::format("skinbake: GL {} (device {}): {} | {}\n", report.gl->backend,
                                  report.gl->device, report.gl->renderer, report.gl->version);

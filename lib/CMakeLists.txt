@@ -25,6 +25,7 @@ add_custom_command(
 # libskinbake: scene model, importers, animation sampling, skinning, reports.
 add_library(skinbake_lib STATIC
   core/memory_budget.cpp
+  core/thread_pool.cpp
   core/sha256.cpp
   core/stop_signal.cpp
   scene/scene.cpp
@@ -53,6 +54,8 @@ add_library(skinbake_lib STATIC
   skin/morph.cpp
   skin/skinning_method.cpp
   skin/cpu_skinner.cpp
+  skin/fast_skinner.cpp
+  skin/skinner_choice.cpp
   skin/gpu_skinner.cpp
   report/scene_info.cpp
   compare/diff.cpp

@@ -16,6 +16,7 @@ target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authori
 
 set(UNIT_TESTS
   unit/core_memory_budget_test.cpp
+  unit/core_thread_pool_test.cpp
   unit/scene_test.cpp
   unit/scene_scene_wire_test.cpp
   unit/import_isolated_import_test.cpp
@@ -35,6 +36,7 @@ set(UNIT_TESTS
   unit/anim_frame_range_test.cpp
   unit/skin_skin_weights_test.cpp
   unit/skin_cpu_skinner_test.cpp
+  unit/skin_fast_skinner_test.cpp
   unit/skin_morph_test.cpp
   unit/skin_precision_test.cpp
   unit/skin_gpu_skinner_test.cpp

@@ -9,17 +9,13 @@
 #include "cache/atomic_file.h"
 #include "core/error.h"
 #include "core/stop_signal.h"
+#include "core/thread_pool.h"
 #include "core/version.h"
 #include "skin/cpu_skinner.h"
+#include "skin/fast_skinner.h"
 #include "skin/gpu_skinner.h"
 
 namespace skinbake {
-
-SkinnerKind parse_skinner(const std::string& name) {
-  if (name == "gpu") return SkinnerKind::kGpu;
-  if (name == "cpu") return SkinnerKind::kCpu;
-  throw InputError(fmt::format("--skinner must be gpu or cpu, not '{}'", name));
-}
 
 CacheSpace parse_space(const std::string& name) {
   if (name == "world") return CacheSpace::kWorld;
@@ -67,6 +63,51 @@ struct SpaceTransform {
   }
 };
 
+// Resolves --skinner (skinner_choice.h) into the skinner that runs, opening the GL context when it
+// is the GPU; records which and why in `report`.
+std::unique_ptr<GlContext> choose_skinner(const BakeOptions& options, BakeReport& report) {
+  const bool dq = options.skinning == SkinningMethod::kDualQuaternion;
+  // The fast skinner blends linearly only; dual quaternions on the CPU are the reference's.
+  auto cpu = [&](const std::string& why) {
+    report.skinner = dq ? SkinnerKind::kReference : SkinnerKind::kCpu;
+    report.skinner_reason =
+        dq ? why + "; --skinning dq runs on the reference (the fast CPU skinner is linear only)"
+           : why;
+    return nullptr;
+  };
+  std::unique_ptr<GlContext> context;
+  switch (options.skinner) {
+    case SkinnerKind::kReference:
+      report.skinner = SkinnerKind::kReference;
+      report.skinner_reason = "--skinner reference";
+      return nullptr;
+    case SkinnerKind::kCpu:
+      return cpu("--skinner cpu");
+    case SkinnerKind::kGpu:
+      context = create_gl_context(options.gl);
+      report.skinner = SkinnerKind::kGpu;
+      report.skinner_reason = "--skinner gpu";
+      break;
+    case SkinnerKind::kAuto:
+      if (options.gl.backend == GlBackend::kAuto && !gpu_device_node_present())
+        return cpu("auto: no GPU device node (/dev/dri/renderD*, /dev/nvidia*)");
+      try {
+        context = create_gl_context(options.gl);
+      } catch (const GlContextError&) {
+        return cpu("auto: no GL context could be made");
+      }
+      if (is_software_renderer(context->info().renderer))
+        return cpu(fmt::format("auto: GL renderer '{}' is a software rasterizer",
+                               context->info().renderer));
+      report.skinner = SkinnerKind::kGpu;
+      report.skinner_reason =
+          fmt::format("auto: GL renderer '{}' is a hardware driver", context->info().renderer);
+      break;
+  }
+  report.gl = context->info();
+  return context;
+}
+
 }  // namespace
 
 BakeReport bake(const Scene& scene, const BakeOptions& options,
@@ -107,13 +148,9 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   };
 
   // The GL context comes before any output exists, so exit code 3 leaves nothing behind.
-  std::unique_ptr<GlContext> context;
+  const std::unique_ptr<GlContext> context = choose_skinner(options, report);
   std::unique_ptr<GpuSkinner> gpu;
-  if (options.skinner == SkinnerKind::kGpu) {
-    context = create_gl_context(options.gl);
-    report.gl = context->info();
-    gpu = std::make_unique<GpuSkinner>(scene, meshes, options.skinning);
-  }
+  if (context) gpu = std::make_unique<GpuSkinner>(scene, meshes, options.skinning);
   const std::unique_ptr<CacheWriter> writer =
       open_cache_writer(options.format, options.output, layout);
 
@@ -141,6 +178,37 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
       gpu->retrieve(positions, normals);
       report.readback_seconds += seconds_since(start);
       write(frame);
+    }
+  } else if (report.skinner == SkinnerKind::kCpu) {
+    // Batches of frames, double-buffered: the pool skins batch b + 1 while this thread writes b.
+    // Declared so that `fast` is destroyed first: it waits for a running batch, which writes
+    // into `frames` (an error in write() leaves one running).
+    ThreadPool pool;
+    std::vector<Pose> poses[2];
+    std::vector<FrameVertices> frames[2];
+    FastSkinner fast(scene, meshes, options.normals, pool);
+    const int batch = 4 * pool.threads();
+    int next = range.first;
+    auto submit = [&](int slot) {
+      const auto start = Clock::now();
+      poses[slot].clear();
+      while (next <= range.last && static_cast<int>(poses[slot].size()) < batch)
+        poses[slot].push_back(pose_at(next++));
+      fast.start(poses[slot], frames[slot]);
+      report.skinning_seconds += seconds_since(start);
+    };
+    submit(0);
+    for (int frame = range.first, slot = 0; frame <= range.last; slot = 1 - slot) {
+      const auto start = Clock::now();
+      fast.wait();
+      report.skinning_seconds += seconds_since(start);
+      const size_t ready = frames[slot].size();
+      if (next <= range.last) submit(1 - slot);
+      for (size_t i = 0; i < ready; ++i) {
+        positions.swap(frames[slot][i].positions);
+        normals.swap(frames[slot][i].normals);
+        write(frame++);
+      }
     }
   } else {
     for (int frame = range.first; frame <= range.last; ++frame) {
@@ -176,7 +244,8 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   manifest["vertices"] = layout.vertices;
   manifest["space"] = options.space == CacheSpace::kWorld ? "world" : "rest";
   manifest["normals"] = options.normals;
-  manifest["skinner"] = gpu ? "gpu" : "cpu";
+  manifest["skinner"] = skinner_name(report.skinner);
+  manifest["skinner_reason"] = report.skinner_reason;
   manifest["skinning"] = skinning_method_name(options.skinning);
   nlohmann::json parts = nlohmann::json::array();
   for (const auto& part : layout.meshes)

@@ -1,6 +1,6 @@
-// `skinbake bake`: step the animation, skin every frame (GPU or CPU reference), and stream the
-// vertices into a cache writer, with a JSON manifest beside the cache. Memory stays flat with the
-// frame count: one frame (two on the GPU) is held at a time.
+// `skinbake bake`: step the animation, skin every frame (GPU, fast CPU or CPU reference; see
+// skin/skinner_choice.h), and stream the vertices into a cache writer, with a JSON manifest beside
+// the cache. Memory stays flat with the frame count: a few frames are held at a time.
 #pragma once
 
 #include <filesystem>
@@ -13,15 +13,14 @@
 #include "cache/cache_writer.h"
 #include "gl/gl_context.h"
 #include "scene/scene.h"
+#include "skin/skinner_choice.h"
 #include "skin/skinning_method.h"
 
 namespace skinbake {
 
-enum class SkinnerKind { kGpu, kCpu };
 enum class CacheSpace { kWorld, kRest };
 
-SkinnerKind parse_skinner(const std::string& name);  // "gpu" | "cpu"; throws InputError
-CacheSpace parse_space(const std::string& name);     // "world" | "rest"; throws InputError
+CacheSpace parse_space(const std::string& name);  // "world" | "rest"; throws InputError
 
 struct BakeOptions {
   std::filesystem::path output;
@@ -31,7 +30,7 @@ struct BakeOptions {
   CacheSpace space = CacheSpace::kWorld;
   bool normals = false;
   bool include_rigid = false;
-  SkinnerKind skinner = SkinnerKind::kGpu;
+  SkinnerKind skinner = SkinnerKind::kAuto;
   SkinningMethod skinning = SkinningMethod::kLinear;
   GlOptions gl;
 };
@@ -39,7 +38,9 @@ struct BakeOptions {
 struct BakeReport {
   int frames = 0;
   size_t vertices = 0;
-  std::optional<GlContextInfo> gl;  // set for the GPU skinner
+  SkinnerKind skinner = SkinnerKind::kGpu;  // the one that ran (never kAuto)
+  std::string skinner_reason;               // why it did, for --verbose and the manifest
+  std::optional<GlContextInfo> gl;          // set for the GPU skinner
   double skinning_seconds = 0, readback_seconds = 0, writing_seconds = 0;
   nlohmann::json manifest;  // what was written to "<output>.json"
 };

@@ -87,7 +87,8 @@ TEST_P(CliBake, Pc2MatchesTheCpuReference) {
   const nlohmann::json manifest = nlohmann::json::parse(test::read_file(dir / "tube.pc2.json"));
   EXPECT_EQ(manifest["frames"], 36);
   EXPECT_EQ(manifest["clip"], "wave");
-  if (GetParam()[1] != "cpu") {
+  EXPECT_EQ(manifest["skinner"], GetParam()[1]);
+  if (GetParam()[1] == "gpu") {
     EXPECT_NE(manifest["gl"]["renderer"].get<std::string>(), "") << manifest.dump();
   }
   // Nothing else is left in the folder (no temporary files).
@@ -101,9 +102,10 @@ INSTANTIATE_TEST_SUITE_P(
     Skinners, CliBake,
     testing::Values(std::vector<std::string>{"--skinner", "gpu", "--gl", "egl"},
                     std::vector<std::string>{"--skinner", "gpu", "--gl", "osmesa"},
-                    std::vector<std::string>{"--skinner", "cpu"}),
+                    std::vector<std::string>{"--skinner", "cpu"},
+                    std::vector<std::string>{"--skinner", "reference"}),
     [](const auto& info) {
-      return info.param[1] == "cpu" ? std::string("Cpu") : "Gpu_" + info.param[3];
+      return info.param[1] == "gpu" ? "Gpu_" + info.param[3] : info.param[1];
     });
 
 TEST(CliBakeColladaRig, WorldAndRestSpace) {
@@ -130,16 +132,29 @@ TEST(CliBakeColladaRig, WorldAndRestSpace) {
 TEST(CliBakeFailures, ExitCodesAndNothingWritten) {
   test::TempDir dir;
   const std::string out = (dir / "x.pc2").string();
-  auto r =
-      run_skinbake({"bake", kTube, out, "--gl", "egl"}, {"SKINBAKE_LIBEGL=/nonexistent/libEGL.so"});
+  auto r = run_skinbake({"bake", kTube, out, "--gl", "egl", "--skinner", "gpu"},
+                        {"SKINBAKE_LIBEGL=/nonexistent/libEGL.so"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("no usable OpenGL"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("/nonexistent/libEGL.so"), std::string::npos) << r.err;
-  r = run_skinbake({"bake", kTube, out, "--gl", "osmesa"},
+  r = run_skinbake({"bake", kTube, out, "--gl", "osmesa", "--skinner", "gpu"},
                    {"SKINBAKE_LIBOSMESA=/nonexistent/libOSMesa.so"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("OSMesa: cannot load /nonexistent/libOSMesa.so"), std::string::npos)
       << r.err;
+  ASSERT_TRUE(std::filesystem::is_empty(dir.path()));
+  // --skinner auto (the default) bakes on the fast CPU skinner when no GL context can be made,
+  // and says so.
+  r = run_skinbake({"bake", kTube, out, "--gl", "egl", "--verbose"},
+                   {"SKINBAKE_LIBEGL=/nonexistent/libEGL.so"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("skinner cpu (auto: no GL context could be made)"), std::string::npos)
+      << r.err;
+  const nlohmann::json manifest = nlohmann::json::parse(test::read_file(out + ".json"));
+  EXPECT_EQ(manifest["skinner"], "cpu");
+  EXPECT_EQ(manifest["skinner_reason"], "auto: no GL context could be made");
+  std::filesystem::remove(out);
+  std::filesystem::remove(out + ".json");
   EXPECT_EQ(run_skinbake({"bake", kTube, (dir / "x.abc").string()}).exit_code, 2);
   EXPECT_EQ(run_skinbake({"bake", kTube, out, "--format", "abc"}).exit_code, 2);
   EXPECT_EQ(run_skinbake({"bake", kTube, out, "--space", "camera"}).exit_code, 2);
@@ -173,7 +188,8 @@ TEST(CliBakeOptions, RigidMeshesNormalsAndDevices) {
   EXPECT_EQ(vn, 2112u);
   EXPECT_NE(obj.find("\nf 1/1/1 "), std::string::npos);
   // A device that does not exist: exit 3 and says so.
-  r = run_skinbake({"bake", kTube, (dir / "d.pc2").string(), "--gl", "egl", "--device", "99"});
+  r = run_skinbake({"bake", kTube, (dir / "d.pc2").string(), "--gl", "egl", "--device", "99",
+                    "--skinner", "gpu"});
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("--device 99 does not exist"), std::string::npos) << r.err;
 }

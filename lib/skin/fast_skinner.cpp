@@ -1,0 +1,296 @@
+#include "skin/fast_skinner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "anim/pose.h"
+#include "skin/morph.h"
+#include "skin/skin_weights.h"
+
+namespace skinbake {
+
+namespace {
+
+// A palette entry: the skin matrix's four columns (x, y, z, translation; 4 floats each, the
+// fourth lane 0), then the normal matrix's three columns, then padding: 32 floats, so that one
+// entry is two 64-byte lines and blending is whole-vector work.
+constexpr int kEntry = 32;
+constexpr std::size_t kChunkVertices = 8192;
+
+void store_entry(const glm::dmat4& m, float* entry) {
+  const glm::dmat3 n = glm::transpose(glm::inverse(glm::dmat3(m)));
+  std::fill(entry, entry + kEntry, 0.0f);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 3; ++r) entry[4 * c + r] = static_cast<float>(m[c][r]);
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) entry[16 + 4 * c + r] = static_cast<float>(n[c][r]);
+}
+
+// What one chunk of one group needs. Vertices are in prepared order; `order` maps them back.
+struct Span {
+  const float* palette;
+  const std::uint16_t* joints;  // `influences` per vertex
+  const float* weights;         // `influences` per vertex
+  const float* positions;       // 3 per vertex
+  const float* normals;         // 3 per vertex, or null
+  const std::uint32_t* order;
+  std::size_t count;
+  glm::vec3* out_positions;  // indexed by order[]
+  glm::vec3* out_normals;    // indexed by order[], or null
+};
+
+// Sixteen floats as one value: GCC's vector extension, which the compiler lowers to one zmm
+// register under AVX-512, two ymm under AVX2 and four xmm otherwise, so the blend below is
+// vector code on every target, by construction rather than by the auto-vectorizer's choice.
+typedef float Float16 __attribute__((vector_size(64)));
+// Float16 never crosses a call (everything below is inlined into skin_kernel), so GCC's note
+// that passing it by value depends on AVX-512 does not apply.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+inline __attribute__((always_inline)) Float16 load16(const float* p) {
+  Float16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+template <int K, bool kNormals>
+inline __attribute__((always_inline)) void skin_span(const Span& s) {
+  for (std::size_t i = 0; i < s.count; ++i) {
+    const std::uint16_t* joints = s.joints + K * i;
+    const float* weights = s.weights + K * i;
+    // m: the blended skin matrix's columns; nm: the blended normal matrix's.
+    Float16 m = weights[0] * load16(s.palette + kEntry * joints[0]);
+    Float16 nm = kNormals ? weights[0] * load16(s.palette + kEntry * joints[0] + 16) : Float16{};
+    for (int k = 1; k < K; ++k) {
+      const float* entry = s.palette + kEntry * joints[k];
+      m += weights[k] * load16(entry);
+      if constexpr (kNormals) nm += weights[k] * load16(entry + 16);
+    }
+    const float x = s.positions[3 * i], y = s.positions[3 * i + 1], z = s.positions[3 * i + 2];
+    glm::vec3& p = s.out_positions[s.order[i]];
+    p.x = m[0] * x + m[4] * y + m[8] * z + m[12];
+    p.y = m[1] * x + m[5] * y + m[9] * z + m[13];
+    p.z = m[2] * x + m[6] * y + m[10] * z + m[14];
+    if constexpr (kNormals) {
+      glm::vec3& n = s.out_normals[s.order[i]];
+      if (!s.normals) {
+        n = glm::vec3(0.0f);
+        continue;
+      }
+      const float a = s.normals[3 * i], b = s.normals[3 * i + 1], c = s.normals[3 * i + 2];
+      const float nx = nm[0] * a + nm[4] * b + nm[8] * c;
+      const float ny = nm[1] * a + nm[5] * b + nm[9] * c;
+      const float nz = nm[2] * a + nm[6] * b + nm[10] * c;
+      const float length = std::sqrt(nx * nx + ny * ny + nz * nz);
+      n = length > 0.0f ? glm::vec3(nx, ny, nz) / length : glm::vec3(0.0f);
+    }
+  }
+}
+
+template <bool kNormals>
+inline __attribute__((always_inline)) void skin_group(int influences, const Span& s) {
+  switch (influences) {
+    case 1:
+      return skin_span<1, kNormals>(s);
+    case 2:
+      return skin_span<2, kNormals>(s);
+    case 3:
+      return skin_span<3, kNormals>(s);
+    case 4:
+      return skin_span<4, kNormals>(s);
+    case 5:
+      return skin_span<5, kNormals>(s);
+    case 6:
+      return skin_span<6, kNormals>(s);
+    case 7:
+      return skin_span<7, kNormals>(s);
+    default:
+      return skin_span<8, kNormals>(s);
+  }
+}
+
+// The one entry point per span: compiled for AVX-512, AVX2 + FMA and baseline x86-64, chosen
+// once at load time (GCC function multiversioning); called per span, never per vertex.
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void skin_kernel(
+    int influences, bool normals, const Span& s) {
+  if (normals)
+    skin_group<true>(influences, s);
+  else
+    skin_group<false>(influences, s);
+}
+
+}  // namespace
+
+struct FastSkinner::Prepared {
+  int mesh = -1;
+  std::size_t first = 0;  // first output vertex
+  std::size_t count = 0;
+  std::vector<std::uint32_t> order;  // prepared vertex -> mesh vertex
+  std::vector<float> positions;      // 3 per prepared vertex
+  std::vector<float> normals;        // 3 per prepared vertex, or empty
+  struct Group {
+    int influences;
+    std::size_t begin, end;  // prepared vertices
+    std::vector<std::uint16_t> joints;
+    std::vector<float> weights;
+  };
+  std::vector<Group> groups;
+  int palette_entries = 0;  // skin joints + 1 identity (for unweighted vertices); 1 when rigid
+  struct Target {
+    std::vector<float> positions, normals;  // deltas in prepared order, or empty
+  };
+  std::vector<Target> targets;
+};
+
+FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, bool normals,
+                         ThreadPool& pool)
+    : scene_(scene), pool_(pool), normals_(normals) {
+  for (int index : meshes) {
+    const Mesh& mesh = scene.meshes[index];
+    Prepared p;
+    p.mesh = index;
+    p.first = vertices_;
+    p.count = mesh.positions.size();
+    vertices_ += p.count;
+    // Influences with a weight, per vertex; a vertex with none is bound to the identity entry
+    // (it keeps its morphed position), a rigid mesh's to its node's matrix (entry 0).
+    std::vector<std::vector<std::pair<std::uint16_t, float>>> influences(p.count);
+    if (mesh.skinned()) {
+      const NormalizedWeights weights = normalize_weights(mesh);
+      const auto identity = static_cast<std::uint16_t>(scene.skins[mesh.skin].joints.size());
+      p.palette_entries = identity + 1;
+      for (std::size_t v = 0; v < p.count; ++v) {
+        for (int i = 0; i < kMaxInfluences; ++i)
+          if (weights.weights[v][i] != 0.0f)
+            influences[v].emplace_back(mesh.joints[v][i], weights.weights[v][i]);
+        if (influences[v].empty()) influences[v].emplace_back(identity, 1.0f);
+      }
+    } else {
+      p.palette_entries = 1;
+      for (auto& list : influences) list.emplace_back(0, 1.0f);
+    }
+    // Group by influence count, keeping mesh order inside a group (memory locality).
+    for (int k = 1; k <= kMaxInfluences; ++k) {
+      Prepared::Group group{k, p.order.size(), 0, {}, {}};
+      for (std::size_t v = 0; v < p.count; ++v) {
+        if (static_cast<int>(influences[v].size()) != k) continue;
+        p.order.push_back(static_cast<std::uint32_t>(v));
+        for (const auto& [joint, weight] : influences[v]) {
+          group.joints.push_back(joint);
+          group.weights.push_back(weight);
+        }
+      }
+      group.end = p.order.size();
+      if (group.end > group.begin) p.groups.push_back(std::move(group));
+    }
+    auto gather = [&](const std::vector<glm::vec3>& source, std::vector<float>& to) {
+      if (source.empty()) return;
+      to.reserve(3 * p.count);
+      for (std::uint32_t v : p.order) to.insert(to.end(), {source[v].x, source[v].y, source[v].z});
+    };
+    gather(mesh.positions, p.positions);
+    gather(mesh.normals, p.normals);
+    for (const MorphTarget& target : mesh.targets) {
+      Prepared::Target t;
+      gather(target.position_deltas, t.positions);
+      gather(target.normal_deltas, t.normals);
+      p.targets.push_back(std::move(t));
+    }
+    for (std::size_t begin = 0; begin < p.count; begin += kChunkVertices)
+      chunks_.push_back(
+          {static_cast<int>(meshes_.size()), begin, std::min(p.count, begin + kChunkVertices)});
+    meshes_.push_back(std::move(p));
+  }
+}
+
+FastSkinner::~FastSkinner() {
+  pool_.wait();
+}
+
+void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertices>& out) {
+  pool_.wait();
+  inputs_.resize(poses.size());
+  out.resize(poses.size());
+  for (std::size_t f = 0; f < poses.size(); ++f) {
+    const std::vector<glm::dmat4> globals = global_matrices(scene_, poses[f]);
+    std::vector<std::vector<glm::dmat4>> skins(scene_.skins.size());
+    FrameInput& input = inputs_[f];
+    input.palettes.resize(meshes_.size());
+    input.targets.resize(meshes_.size());
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      const Prepared& p = meshes_[m];
+      const Mesh& mesh = scene_.meshes[p.mesh];
+      std::vector<float>& palette = input.palettes[m];
+      palette.resize(static_cast<std::size_t>(kEntry) * p.palette_entries);
+      if (mesh.skinned()) {
+        std::vector<glm::dmat4>& skin = skins[mesh.skin];
+        if (skin.empty()) skin = skin_matrices(scene_.skins[mesh.skin], globals);
+        for (std::size_t j = 0; j < skin.size(); ++j) store_entry(skin[j], &palette[kEntry * j]);
+        store_entry(glm::dmat4(1.0), &palette[kEntry * skin.size()]);
+      } else {
+        store_entry(mesh.node >= 0 ? globals[mesh.node] : glm::dmat4(1.0), palette.data());
+      }
+      input.targets[m].clear();
+      const std::vector<double> weights = mesh_morph_weights(mesh, poses[f]);
+      for (std::size_t t = 0; t < weights.size(); ++t)
+        if (weights[t] != 0.0)
+          input.targets[m].emplace_back(static_cast<int>(t), float(weights[t]));
+    }
+    out[f].positions.resize(vertices_);
+    out[f].normals.resize(normals_ ? vertices_ : 0);
+  }
+  const std::size_t chunks = chunks_.size();
+  pool_.start(
+      [this, chunks, &out](std::size_t task) {
+        const std::size_t f = task / chunks;
+        const Chunk& chunk = chunks_[task % chunks];
+        const Prepared& p = meshes_[chunk.mesh];
+        const FrameInput& input = inputs_[f];
+        // Morph first (SPEC.md): this chunk's positions and normals plus the active deltas.
+        // Pointers to the chunk's first prepared vertex.
+        thread_local std::vector<float> morphed_positions, morphed_normals;
+        const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
+        const float* positions = p.positions.data() + at;
+        const float* normals = p.normals.empty() ? nullptr : p.normals.data() + at;
+        const auto& active = input.targets[chunk.mesh];
+        if (!active.empty()) {
+          morphed_positions.assign(positions, positions + n);
+          if (normals) morphed_normals.assign(normals, normals + n);
+          for (const auto& [t, w] : active) {
+            const Prepared::Target& target = p.targets[t];
+            if (!target.positions.empty())
+              for (std::size_t i = 0; i < n; ++i)
+                morphed_positions[i] += w * target.positions[at + i];
+            if (normals && !target.normals.empty())
+              for (std::size_t i = 0; i < n; ++i) morphed_normals[i] += w * target.normals[at + i];
+          }
+          positions = morphed_positions.data();
+          if (normals) normals = morphed_normals.data();
+        }
+        FrameVertices& frame = out[f];
+        for (const Prepared::Group& group : p.groups) {
+          const std::size_t begin = std::max(group.begin, chunk.begin);
+          const std::size_t end = std::min(group.end, chunk.end);
+          if (begin >= end) continue;
+          const std::size_t k = static_cast<std::size_t>(group.influences);
+          const Span span{input.palettes[chunk.mesh].data(),
+                          group.joints.data() + k * (begin - group.begin),
+                          group.weights.data() + k * (begin - group.begin),
+                          positions + 3 * (begin - chunk.begin),
+                          normals ? normals + 3 * (begin - chunk.begin) : nullptr,
+                          p.order.data() + begin,
+                          end - begin,
+                          frame.positions.data() + p.first,
+                          normals_ ? frame.normals.data() + p.first : nullptr};
+          skin_kernel(group.influences, normals_, span);
+        }
+      },
+      poses.size() * chunks);
+}
+
+void FastSkinner::wait() {
+  pool_.wait();
+}
+
+}  // namespace skinbake

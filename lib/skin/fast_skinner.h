@@ -1,0 +1,66 @@
+// The fast CPU skinner: linear blend skinning with morph targets, in float, built for throughput
+// on machines without a GPU (llvmpipe is slower than this). The reference (cpu_skinner.h) stays
+// the double-precision truth; this one matches it within 1e-6 of the asset's diagonal
+// (tests/unit/skin_fast_skinner_test.cpp).
+//
+// How: each mesh's vertices are reordered once into groups by influence count (1 ... 8), so that
+// the inner loop of a group has no per-vertex branch; per vertex the joints' 3x4 skin matrices
+// (and normal matrices) are blended with 16-float fused multiply-adds, which GCC vectorizes
+// (one zmm or two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline
+// and picked at run time); vertex chunks and frames are spread over a thread pool.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "anim/sampler.h"
+#include "core/thread_pool.h"
+#include "scene/scene.h"
+
+namespace skinbake {
+
+// One frame's output: world-space positions (and unit normals, or zero where the input had none
+// or normals were not asked for) of the selected meshes, concatenated in selection order.
+struct FrameVertices {
+  std::vector<glm::vec3> positions, normals;
+};
+
+class FastSkinner {
+ public:
+  // Prepares `meshes` (indices into scene.meshes; skinned and rigid alike) of `scene`, which must
+  // outlive the skinner. `normals`: also produce normals. Work runs on `pool`.
+  FastSkinner(const Scene& scene, const std::vector<int>& meshes, bool normals, ThreadPool& pool);
+  ~FastSkinner();
+
+  std::size_t vertices() const { return vertices_; }
+
+  // Starts skinning one frame per pose into `out` (resized to poses.size()) and returns; `poses`
+  // and `out` must stay untouched until wait(). The skin matrices are computed here, in double,
+  // then rounded to float.
+  void start(const std::vector<Pose>& poses, std::vector<FrameVertices>& out);
+  void wait();
+
+ private:
+  struct Prepared;
+  const Scene& scene_;
+  ThreadPool& pool_;
+  bool normals_;
+  std::size_t vertices_ = 0;
+  std::vector<Prepared> meshes_;
+  struct Chunk {
+    int mesh;
+    std::size_t begin, end;
+  };
+  std::vector<Chunk> chunks_;
+  // Per frame of the running batch: every prepared mesh's palette and active morph targets.
+  struct FrameInput {
+    std::vector<std::vector<float>> palettes;
+    std::vector<std::vector<std::pair<int, float>>> targets;
+  };
+  std::vector<FrameInput> inputs_;
+};
+
+}  // namespace skinbake

@@ -1,0 +1,118 @@
+// The fast CPU skinner against the double-precision reference: hand rigs with normals, morph
+// targets and rigid meshes, then every frame of every clip of every shared asset, within 1e-6 of
+// each frame's bounding-box diagonal.
+#include "skin/fast_skinner.h"
+
+#include <gtest/gtest.h>
+
+#include "anim/frame_range.h"
+#include "import/load_scene.h"
+#include "skin/cpu_skinner.h"
+#include "support/gltf_json.h"
+#include "support/morph_assets.h"
+#include "support/temp_dir.h"
+#include "support/test_paths.h"
+
+namespace skinbake {
+namespace {
+
+std::vector<int> all_meshes(const Scene& scene) {
+  std::vector<int> meshes(scene.meshes.size());
+  for (size_t m = 0; m < meshes.size(); ++m) meshes[m] = static_cast<int>(m);
+  return meshes;
+}
+
+// Largest distance between the fast skinner's frame and the reference's, over the diagonal of the
+// reference's bounding box; normals compared by largest component difference.
+struct Agreement {
+  double position = 0, normal = 0;
+};
+
+Agreement compare(const Scene& scene, const Pose& pose, const FrameVertices& fast) {
+  const std::vector<SkinnedVertices> reference = cpu_pose_meshes(scene, pose);
+  glm::dvec3 lo(1e300), hi(-1e300);
+  double worst = 0, worst_normal = 0;
+  size_t at = 0;
+  for (const SkinnedVertices& mesh : reference) {
+    for (size_t v = 0; v < mesh.positions.size(); ++v, ++at) {
+      lo = glm::min(lo, glm::dvec3(mesh.positions[v]));
+      hi = glm::max(hi, glm::dvec3(mesh.positions[v]));
+      worst = std::max(worst,
+                       glm::length(glm::dvec3(mesh.positions[v]) - glm::dvec3(fast.positions[at])));
+      if (!mesh.normals.empty() && !fast.normals.empty()) {
+        const glm::vec3 d = glm::abs(mesh.normals[v] - fast.normals[at]);
+        worst_normal = std::max<double>(worst_normal, std::max({d.x, d.y, d.z}));
+      }
+    }
+  }
+  const double diagonal = glm::length(hi - lo);
+  return {diagonal > 0 ? worst / diagonal : worst, worst_normal};
+}
+
+TEST(FastSkinner, MorphSkinAndRigidMeshesMatchTheReference) {
+  test::TempDir dir;
+  test::write_morph_skin(dir / "morph_skin.gltf");
+  test::write_morph_triangle(dir / "triangle.gltf", "LINEAR", {0.25, 0.5});  // rigid, morphed
+  ThreadPool pool(2);
+  for (const char* name : {"morph_skin.gltf", "triangle.gltf"}) {
+    SCOPED_TRACE(name);
+    Diagnostics diagnostics;
+    const Scene scene = load_scene((dir / name).string(), diagnostics);
+    for (bool normals : {false, true}) {
+      FastSkinner skinner(scene, all_meshes(scene), normals, pool);
+      std::vector<Pose> poses;
+      for (double t : {0.0, 0.25, 0.5, 1.0})
+        poses.push_back(scene.clips.empty() ? rest_pose(scene)
+                                            : sample_clip(scene, scene.clips[0], t));
+      std::vector<FrameVertices> out;
+      skinner.start(poses, out);
+      skinner.wait();
+      for (size_t f = 0; f < poses.size(); ++f) {
+        const Agreement a = compare(scene, poses[f], out[f]);
+        EXPECT_LE(a.position, 1e-6) << "frame " << f;
+        if (normals) {
+          EXPECT_LE(a.normal, 1e-5) << "frame " << f;
+        }
+      }
+    }
+  }
+}
+
+TEST(FastSkinner, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  ThreadPool pool(2);
+  int frames = 0;
+  for (const auto& file : test::loadable_shared_assets()) {
+    SCOPED_TRACE(file.string());
+    Diagnostics diagnostics;
+    const Scene scene = load_scene(file.string(), diagnostics);
+    FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool);
+    Agreement worst;
+    for (size_t c = 0; c < std::max<size_t>(1, scene.clips.size()); ++c) {
+      std::vector<Pose> poses;
+      if (scene.clips.empty()) {
+        poses.push_back(rest_pose(scene));
+      } else {
+        const FrameRange range = select_frames(scene, std::to_string(c), 30.0, "").range;
+        for (int f = range.first; f <= range.last; ++f)
+          poses.push_back(sample_clip(scene, scene.clips[c], range.time(f)));
+      }
+      std::vector<FrameVertices> out;
+      skinner.start(poses, out);
+      skinner.wait();
+      for (size_t f = 0; f < poses.size(); ++f, ++frames) {
+        const Agreement a = compare(scene, poses[f], out[f]);
+        worst.position = std::max(worst.position, a.position);
+        worst.normal = std::max(worst.normal, a.normal);
+      }
+    }
+    EXPECT_LE(worst.position, 1e-6);
+    EXPECT_LE(worst.normal, 1e-4);
+    std::printf("%s: fast vs reference %.2e of the diagonal, normals %.2e\n",
+                file.filename().string().c_str(), worst.position, worst.normal);
+  }
+  EXPECT_GT(frames, 1000);
+}
+
+}  // namespace
+}  // namespace skinbake
