@@ -44,6 +44,8 @@ struct Span {
 // register under AVX-512, two ymm under AVX2 and four xmm otherwise, so the blend below is
 // vector code on every target, by construction rather than by the auto-vectorizer's choice.
 typedef float Float16 __attribute__((vector_size(64)));
+typedef float Float8 __attribute__((vector_size(32)));
+typedef float Float4 __attribute__((vector_size(16)));
 // Float16 never crosses a call (everything below is inlined into skin_kernel), so GCC's note
 // that passing it by value depends on AVX-512 does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
@@ -67,11 +69,16 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       m += weights[k] * load16(entry);
       if constexpr (kNormals) nm += weights[k] * load16(entry + 16);
     }
+    // p = c0 * x + c1 * y + c2 * z + c3 over the blended columns, as one 16-lane multiply and
+    // two halvings instead of twelve lane extractions.
     const float x = s.positions[3 * i], y = s.positions[3 * i + 1], z = s.positions[3 * i + 2];
-    glm::vec3& p = s.out_positions[s.order[i]];
-    p.x = m[0] * x + m[4] * y + m[8] * z + m[12];
-    p.y = m[1] * x + m[5] * y + m[9] * z + m[13];
-    p.z = m[2] * x + m[6] * y + m[10] * z + m[14];
+    const Float16 xyz1 = {x, x, x, x, y, y, y, y, z, z, z, z, 1, 1, 1, 1};
+    const Float16 terms = m * xyz1;
+    const Float8 half = __builtin_shufflevector(terms, terms, 0, 1, 2, 3, 4, 5, 6, 7) +
+                        __builtin_shufflevector(terms, terms, 8, 9, 10, 11, 12, 13, 14, 15);
+    const Float4 column = __builtin_shufflevector(half, half, 0, 1, 2, 3) +
+                          __builtin_shufflevector(half, half, 4, 5, 6, 7);
+    s.out_positions[s.order[i]] = glm::vec3(column[0], column[1], column[2]);
     if constexpr (kNormals) {
       glm::vec3& n = s.out_normals[s.order[i]];
       if (!s.normals) {
@@ -79,9 +86,13 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
         continue;
       }
       const float a = s.normals[3 * i], b = s.normals[3 * i + 1], c = s.normals[3 * i + 2];
-      const float nx = nm[0] * a + nm[4] * b + nm[8] * c;
-      const float ny = nm[1] * a + nm[5] * b + nm[9] * c;
-      const float nz = nm[2] * a + nm[6] * b + nm[10] * c;
+      const Float16 abc0 = {a, a, a, a, b, b, b, b, c, c, c, c, 0, 0, 0, 0};
+      const Float16 nterms = nm * abc0;
+      const Float8 nhalf = __builtin_shufflevector(nterms, nterms, 0, 1, 2, 3, 4, 5, 6, 7) +
+                           __builtin_shufflevector(nterms, nterms, 8, 9, 10, 11, 12, 13, 14, 15);
+      const Float4 v = __builtin_shufflevector(nhalf, nhalf, 0, 1, 2, 3) +
+                       __builtin_shufflevector(nhalf, nhalf, 4, 5, 6, 7);
+      const float nx = v[0], ny = v[1], nz = v[2];
       const float length = std::sqrt(nx * nx + ny * ny + nz * nz);
       n = length > 0.0f ? glm::vec3(nx, ny, nz) / length : glm::vec3(0.0f);
     }
@@ -204,6 +215,11 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
   }
 }
 
+std::size_t FastSkinner::palette_slot(std::size_t prepared) const {
+  const Mesh& mesh = scene_.meshes[meshes_[prepared].mesh];
+  return mesh.skinned() ? static_cast<std::size_t>(mesh.skin) : scene_.skins.size() + prepared;
+}
+
 FastSkinner::~FastSkinner() {
   pool_.wait();
 }
@@ -216,19 +232,21 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
     const std::vector<glm::dmat4> globals = global_matrices(scene_, poses[f]);
     std::vector<std::vector<glm::dmat4>> skins(scene_.skins.size());
     FrameInput& input = inputs_[f];
-    input.palettes.resize(meshes_.size());
+    // One palette per skin (BrainStem's 59 meshes share one), one per rigid mesh.
+    input.palettes.resize(scene_.skins.size() + meshes_.size());
     input.targets.resize(meshes_.size());
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const Prepared& p = meshes_[m];
       const Mesh& mesh = scene_.meshes[p.mesh];
-      std::vector<float>& palette = input.palettes[m];
-      palette.resize(static_cast<std::size_t>(kEntry) * p.palette_entries);
-      if (mesh.skinned()) {
-        std::vector<glm::dmat4>& skin = skins[mesh.skin];
-        if (skin.empty()) skin = skin_matrices(scene_.skins[mesh.skin], globals);
+      std::vector<float>& palette = input.palettes[palette_slot(m)];
+      if (mesh.skinned() && skins[mesh.skin].empty()) {
+        const std::vector<glm::dmat4>& skin = skins[mesh.skin] =
+            skin_matrices(scene_.skins[mesh.skin], globals);
+        palette.resize(static_cast<std::size_t>(kEntry) * p.palette_entries);
         for (std::size_t j = 0; j < skin.size(); ++j) store_entry(skin[j], &palette[kEntry * j]);
         store_entry(glm::dmat4(1.0), &palette[kEntry * skin.size()]);
-      } else {
+      } else if (!mesh.skinned()) {
+        palette.resize(kEntry);
         store_entry(mesh.node >= 0 ? globals[mesh.node] : glm::dmat4(1.0), palette.data());
       }
       input.targets[m].clear();
@@ -274,7 +292,7 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
           const std::size_t end = std::min(group.end, chunk.end);
           if (begin >= end) continue;
           const std::size_t k = static_cast<std::size_t>(group.influences);
-          const Span span{input.palettes[chunk.mesh].data(),
+          const Span span{input.palettes[palette_slot(chunk.mesh)].data(),
                           group.joints.data() + k * (begin - group.begin),
                           group.weights.data() + k * (begin - group.begin),
                           positions + 3 * (begin - chunk.begin),

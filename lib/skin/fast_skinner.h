@@ -45,6 +45,8 @@ class FastSkinner {
 
  private:
   struct Prepared;
+  // Index into FrameInput::palettes of the palette prepared mesh `prepared` uses.
+  std::size_t palette_slot(std::size_t prepared) const;
   const Scene& scene_;
   ThreadPool& pool_;
   bool normals_;
@@ -55,7 +57,8 @@ class FastSkinner {
     std::size_t begin, end;
   };
   std::vector<Chunk> chunks_;
-  // Per frame of the running batch: every prepared mesh's palette and active morph targets.
+  // Per frame of the running batch: the palettes (per skin, then per rigid mesh) and every
+  // prepared mesh's active morph targets.
   struct FrameInput {
     std::vector<std::vector<float>> palettes;
     std::vector<std::vector<std::pair<int, float>>> targets;

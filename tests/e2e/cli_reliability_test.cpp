@@ -148,7 +148,8 @@ TEST(CliReliability, KillNineLeavesNothingCompleteLookingAndResumeFinishesIdenti
 TEST(CliReliability, TermStopsAfterTheCurrentFrameWithAManifestOfWhatIsDone) {
   test::TempDir dir;
   const auto out = dir / "frames";
-  const auto r = test::run_skinbake_then_signal(render_args(out, 160, 240), 1.0, SIGTERM);
+  const auto r = test::run_skinbake_then_signal(render_args(out, 160, 240), 0.5, SIGTERM,
+                                                out / "frame_0160.png");
   ASSERT_EQ(r.exit_code, 143) << r.err;
   EXPECT_NE(r.err.find("stopped by SIGTERM"), std::string::npos) << r.err;
   EXPECT_EQ(temporaries_in(out), 0);
@@ -168,8 +169,8 @@ TEST(CliReliability, TermStopsAfterTheCurrentFrameWithAManifestOfWhatIsDone) {
   const auto bake_dir = dir / "bake";
   std::filesystem::create_directories(bake_dir);
   const auto b = test::run_skinbake_then_signal(
-      {"bake", kTube, (bake_dir / "tube.obj").string(), "--frames", "0-2000", "--quiet"}, 0.8,
-      SIGINT);
+      {"bake", kTube, (bake_dir / "tube.obj").string(), "--frames", "0-2000", "--quiet"}, 0.05,
+      SIGINT, bake_dir / "tube_0000.obj");
   EXPECT_EQ(b.exit_code, 130) << b.err;
   for (const auto& f : files_in(bake_dir)) EXPECT_EQ(f.extension(), ".obj") << f;  // whole frames
   EXPECT_EQ(temporaries_in(bake_dir), 0);

@@ -16,7 +16,7 @@ namespace skinbake::test {
 namespace {
 
 CommandResult run(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-                  double signal_after, int signal);
+                  double signal_after, int signal, const std::filesystem::path& after_file = {});
 
 }  // namespace
 
@@ -26,16 +26,16 @@ CommandResult run_command(const std::vector<std::string>& argv,
 }
 
 CommandResult run_skinbake_then_signal(const std::vector<std::string>& args, double seconds,
-                                       int signal) {
+                                       int signal, const std::filesystem::path& after_file) {
   std::vector<std::string> argv = {skinbake_binary()};
   argv.insert(argv.end(), args.begin(), args.end());
-  return run(argv, {}, seconds, signal);
+  return run(argv, {}, seconds, signal, after_file);
 }
 
 namespace {
 
 CommandResult run(const std::vector<std::string>& argv, const std::vector<std::string>& env,
-                  double signal_after, int signal) {
+                  double signal_after, int signal, const std::filesystem::path& after_file) {
   // Output goes to files rather than pipes so that large outputs cannot deadlock the child.
   TempDir dir;
   const std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
@@ -58,6 +58,16 @@ CommandResult run(const std::vector<std::string>& argv, const std::vector<std::s
   int status = 0;
   struct rusage usage {};
   if (signal) {
+    // Poll for the file (at most two minutes, and not past the child's exit).
+    for (int waited = 0; !after_file.empty() && waited < 24000; ++waited) {
+      std::error_code ec;
+      if (std::filesystem::exists(after_file, ec)) break;
+      siginfo_t info{};
+      if (waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+          info.si_pid == pid)
+        break;  // it exited: leave it for wait4 below
+      usleep(5000);
+    }
     usleep(static_cast<useconds_t>(signal_after * 1e6));
     kill(pid, signal);
   }
