@@ -155,9 +155,55 @@ void check_declared_size(const OIIO::ImageInput& in, std::size_t encoded_bytes,
       fmt::format("{}: a {}x{}x{} image", what, spec.width, spec.height, spec.nchannels));
 }
 
+// OpenEXR allocates each header attribute at the size the file declares before reading it (a
+// 348-byte file asked for gigabytes: fuzz_image_reader). Walk the header(s) first and refuse an
+// attribute that runs past the end of the file. Layout: magic, version (bit 12: multi-part, then
+// headers until an empty one), then per attribute "name\0type\0" and a little-endian int32 size.
+void check_exr_header(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');  // attributes beyond this are checked by OpenEXR's own reads
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  if (head.size() < 8 || head.compare(0, 4, "\x76\x2f\x31\x01") != 0) return;
+  std::error_code ec;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
+  const bool multipart = (static_cast<unsigned char>(head[5]) & 0x10) != 0;
+  size_t at = 8;
+  auto read_name = [&](std::string& name) {
+    const size_t end = head.find('\0', at);
+    if (end == std::string::npos) return false;
+    name = head.substr(at, end - at);
+    at = end + 1;
+    return true;
+  };
+  for (;;) {  // headers
+    bool empty_header = true;
+    for (;;) {  // attributes
+      std::string name, type;
+      if (!read_name(name)) return;
+      if (name.empty()) break;
+      empty_header = false;
+      if (!read_name(type) || at + 4 > head.size()) return;
+      const auto* b = reinterpret_cast<const unsigned char*>(head.data() + at);
+      const std::int64_t size =
+          static_cast<std::int32_t>(b[0] | b[1] << 8 | b[2] << 16 | std::uint32_t(b[3]) << 24);
+      at += 4;
+      if (size < 0 ||
+          static_cast<std::uintmax_t>(size) > file_bytes - std::min<std::uintmax_t>(at, file_bytes))
+        throw InputError(fmt::format(
+            "{}: unreadable image: EXR attribute '{}' declares {} bytes, past the end of the file",
+            path.string(), name.substr(0, 32), size));
+      at += static_cast<size_t>(size);
+      if (at > head.size()) return;
+    }
+    if (!multipart || empty_header) return;
+  }
+}
+
 }  // namespace
 
 FileImage read_image_file(const std::filesystem::path& path) {
+  check_exr_header(path);
   auto in = OIIO::ImageInput::open(path.string());
   if (!in)
     throw InputError(fmt::format("{}: unreadable image: {}", path.string(), OIIO::geterror()));

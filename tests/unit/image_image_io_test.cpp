@@ -99,6 +99,28 @@ TEST(ImageIo, PngDeclaringMoreThanItsBytesCanInflateToIsRefusedBeforeDecoding) {
   }
 }
 
+TEST(ImageIo, ExrAttributePastTheEndOfTheFileIsRefusedBeforeOpenExrAllocatesIt) {
+  test::TempDir dir;
+  const auto path = dir / "frame.exr";
+  write_image(path, ImageFormat::kExr, flat(0.5f), false);
+  ASSERT_NO_THROW(read_image_file(path));
+  std::string bytes = test::read_file(path);
+  const std::string key("channels\0chlist\0", 16);
+  const size_t at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos);
+  bytes.replace(at + key.size(), 4, std::string("\xff\xff\xff\x7f", 4));  // 2 GiB of channels
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  try {
+    read_image_file(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "EXR attribute 'channels' declares 2147483647 bytes, past the end of the file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ImageIo, ImageBeyondTheMemoryBudgetIsRefusedBeforeDecoding) {
   test::TempDir dir;
   const auto path = dir / "big.png";
