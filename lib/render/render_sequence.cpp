@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <regex>
 #include <thread>
 #include <tuple>
@@ -14,8 +15,10 @@
 #include "core/error.h"
 #include "core/sha256.h"
 #include "core/stop_signal.h"
+#include "core/thread_pool.h"
 #include "core/version.h"
 #include "image/image_writer_pool.h"
+#include "skin/fast_skinner.h"
 
 namespace skinbake {
 
@@ -109,11 +112,31 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     second = std::make_unique<Renderer>(scene, second_settings, diagnostics);
   }
 
-  // One camera for the whole sequence: the union of the skinned bounds over every frame.
+  // One camera for the whole sequence: the union of the skinned bounds over every frame, from
+  // the fast CPU skinner (positions only, batches of frames on every core) rather than a second
+  // GPU skinning pass; dual-quaternion skinning, which it does not do, keeps the GPU pass.
   Bounds bounds;
-  for (int frame = range.first; frame <= range.last; ++frame) {
-    const Bounds b = renderer.bounds(pose_at(frame));
-    if (!b.empty()) bounds.add(b.lo), bounds.add(b.hi);
+  if (settings.skinning == SkinningMethod::kLinear) {
+    ThreadPool pool;
+    std::vector<Pose> poses;
+    std::vector<FrameVertices> posed;
+    std::vector<int> meshes(scene.meshes.size());
+    std::iota(meshes.begin(), meshes.end(), 0);
+    FastSkinner fast(scene, meshes, /*normals=*/false, pool);
+    for (int frame = range.first; frame <= range.last; ++frame) {
+      poses.push_back(pose_at(frame));
+      if (frame < range.last && poses.size() < 32) continue;
+      fast.start(poses, posed);
+      fast.wait();
+      for (const FrameVertices& f : posed)
+        for (const glm::vec3& p : f.positions) bounds.add(glm::dvec3(p));
+      poses.clear();
+    }
+  } else {
+    for (int frame = range.first; frame <= range.last; ++frame) {
+      const Bounds b = renderer.bounds(pose_at(frame));
+      if (!b.empty()) bounds.add(b.lo), bounds.add(b.hi);
+    }
   }
   const double aspect = static_cast<double>(settings.width) / settings.height;
   // A named view frames the bounds once; a node name follows that node (it may be animated),
