@@ -25,8 +25,26 @@ namespace {
 using gltf::AccessorRef;
 
 // Keep images encoded: decoding belongs to the renderer (OpenImageIO), and `info` needs none.
-bool keep_image_encoded(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
-                        const unsigned char* bytes, int size, void*) {
+// `model` is the model being loaded. tinygltf hands an image stored in a bufferView over as
+// (buffer start + byteOffset, byteLength) without checking that range against the buffer (a
+// fuzzed GLB read past it: fuzz_gltf), so the range is checked here before the bytes are read.
+bool keep_image_encoded(tinygltf::Image* image, const int index, std::string* err, std::string*,
+                        int, int, const unsigned char* bytes, int size, void* model) {
+  const auto* m = static_cast<const tinygltf::Model*>(model);
+  if (image->bufferView >= 0) {
+    const tinygltf::BufferView& view = m->bufferViews[static_cast<size_t>(image->bufferView)];
+    const size_t buffer_size = m->buffers[static_cast<size_t>(view.buffer)].data.size();
+    if (view.byteOffset > buffer_size || view.byteLength > buffer_size - view.byteOffset ||
+        size < 0 || static_cast<size_t>(size) != view.byteLength) {
+      if (err)
+        *err += fmt::format(
+            "image {}: bufferView {} (offset {}, {} bytes) runs past its buffer of "
+            "{} bytes\n",
+            index, image->bufferView, view.byteOffset, view.byteLength, buffer_size);
+      return false;
+    }
+  }
+  if (size < 0) return false;
   image->image.assign(bytes, bytes + size);
   image->as_is = true;
   return true;
@@ -49,8 +67,8 @@ tinygltf::Model load_model(const std::string& path, Diagnostics& diagnostics) {
   require_readable_file(path);
 
   tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(keep_image_encoded, nullptr);
   tinygltf::Model model;
+  loader.SetImageLoader(keep_image_encoded, &model);
   std::string err, warn;
   const bool binary = starts_with_glb_magic(path);
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
