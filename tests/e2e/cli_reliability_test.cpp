@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "image/image_io.h"
+#include "support/gltf_json.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 #include "support/test_paths.h"
@@ -242,14 +243,7 @@ TEST(CliReliability, MaxMemoryBudgetsDeclaredSizes) {
   // The tube with one morph target whose sparse accessor declares 10 M zero deltas (120 MB).
   nlohmann::json j;
   std::ifstream(kTube) >> j;
-  const int a = static_cast<int>(j["accessors"].size());
-  j["accessors"].push_back({{"componentType", 5126},
-                            {"type", "VEC3"},
-                            {"count", 10000000},
-                            {"sparse",
-                             {{"count", 1},
-                              {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
-                              {"values", {{"bufferView", 0}}}}}});
+  const int a = test::add_sparse_only_vec3_accessor(j, 10000000);
   j["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", a}}};
   const std::string declared = (dir / "declared.gltf").string();
   std::ofstream(declared) << j.dump();

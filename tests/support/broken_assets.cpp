@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gltf_builder.h"
+#include "support/gltf_json.h"
 #include "support/temp_dir.h"
 #include "support/test_paths.h"
 
@@ -187,14 +188,7 @@ std::vector<BrokenAsset> broken_assets() {
          // 64 morph targets sharing one sparse accessor of 89 M zero deltas: a few hundred bytes
          // declaring 68 GB of vertex data, refused before any of it is decoded.
          write_edited(p, [](nlohmann::json& j) {
-           const int a = static_cast<int>(j["accessors"].size());
-           j["accessors"].push_back({{"componentType", 5126},
-                                     {"type", "VEC3"},
-                                     {"count", 89000000},
-                                     {"sparse",
-                                      {{"count", 1},
-                                       {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
-                                       {"values", {{"bufferView", 0}}}}}});
+           const int a = add_sparse_only_vec3_accessor(j, 89000000);
            for (int t = 0; t < 64; ++t)
              j["meshes"][0]["primitives"][0]["targets"].push_back({{"POSITION", a}});
          });

@@ -12,6 +12,18 @@
 
 namespace skinbake::test {
 
+int add_sparse_only_vec3_accessor(nlohmann::json& gltf, std::size_t count) {
+  const int index = static_cast<int>(gltf["accessors"].size());
+  gltf["accessors"].push_back({{"componentType", 5126},
+                               {"type", "VEC3"},
+                               {"count", count},
+                               {"sparse",
+                                {{"count", 1},
+                                 {"indices", {{"bufferView", 0}, {"componentType", 5125}}},
+                                 {"values", {{"bufferView", 0}}}}}});
+  return index;
+}
+
 nlohmann::json read_gltf_json(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

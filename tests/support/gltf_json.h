@@ -13,6 +13,11 @@ namespace skinbake::test {
 
 nlohmann::json read_gltf_json(const std::filesystem::path& path);
 
+// Appends to `gltf` a float VEC3 accessor of `count` elements with no bufferView: zeros plus one
+// sparse value, whose indices and value are bufferView 0's first bytes. A few bytes of JSON that
+// declare any amount of vertex data. Returns the accessor's index.
+int add_sparse_only_vec3_accessor(nlohmann::json& gltf, std::size_t count);
+
 // Copies the .glb `from` to `to` with its JSON chunk changed by `edit` (the binary chunk kept).
 void write_edited_glb(const std::filesystem::path& from, const std::filesystem::path& to,
                       const std::function<void(nlohmann::json&)>& edit);
