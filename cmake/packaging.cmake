@@ -18,6 +18,8 @@ add_custom_command(
 add_custom_target(skinbake_docs ALL DEPENDS ${SKINBAKE_MAN} ${SKINBAKE_COMPLETION})
 
 install(TARGETS skinbake RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Where image/image_io.cpp looks for it, relative to the installed binary.
+install(TARGETS skinbake_image_codec LIBRARY DESTINATION ${SKINBAKE_IMAGE_CODEC_INSTALL_DIR})
 install(FILES ${SKINBAKE_MAN} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
 install(FILES ${SKINBAKE_COMPLETION} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
         RENAME skinbake)

@@ -81,6 +81,24 @@ target_include_directories(skinbake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMA
 target_compile_definitions(skinbake_lib PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 target_link_libraries(skinbake_lib
   PUBLIC glm::glm nlohmann_json::nlohmann_json fmt::fmt skinbake_glad ${CMAKE_DL_LIBS}
-  PRIVATE skinbake_tinygltf assimp::assimp pugixml::pugixml PkgConfig::OpenImageIO OpenSSL::Crypto Threads::Threads)
+  PRIVATE skinbake_tinygltf assimp::assimp pugixml::pugixml OpenSSL::Crypto Threads::Threads)
+
+# The image codec module: the only code that links OpenImageIO, dlopen()ed at the first image read
+# or write (image/image_codec.h says why). libskinbake looks for it where the install puts it
+# relative to the executable (cmake/packaging.cmake), then where this build puts it.
+add_library(skinbake_image_codec MODULE image/oiio_codec.cpp)
+target_include_directories(skinbake_image_codec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(skinbake_image_codec PRIVATE PkgConfig::OpenImageIO)
+# Only its entry point is exported: no template instance of ours interposes on OpenImageIO's own.
+set_target_properties(skinbake_image_codec PROPERTIES CXX_VISIBILITY_PRESET hidden
+                      VISIBILITY_INLINES_HIDDEN ON)
+add_dependencies(skinbake_lib skinbake_image_codec)
+include(GNUInstallDirs)
+set(SKINBAKE_IMAGE_CODEC_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/skinbake CACHE INTERNAL "")
+file(RELATIVE_PATH SKINBAKE_CODEC_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${SKINBAKE_IMAGE_CODEC_INSTALL_DIR})
+target_compile_definitions(skinbake_lib PRIVATE
+  SKINBAKE_IMAGE_CODEC_BUILD_PATH="$<TARGET_FILE:skinbake_image_codec>"
+  SKINBAKE_IMAGE_CODEC_FROM_BIN="${SKINBAKE_CODEC_FROM_BIN}")
 
 configure_file(core/version.h.in core/version.h @ONLY)

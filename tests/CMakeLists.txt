@@ -6,11 +6,14 @@ set(SKINBAKE_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
 
 add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp support/morph_assets.cpp)
 target_include_directories(skinbake_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(peak_rss support/peak_rss.cpp)
+add_dependencies(skinbake_test_support peak_rss)
 target_compile_definitions(skinbake_test_support PUBLIC
   SKINBAKE_SHARED_ASSETS="${SKINBAKE_SHARED_ASSETS}"
   SKINBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKINBAKE_BINARY="$<TARGET_FILE:skinbake>"
-  SKINBAKE_MAKE_TUBE="$<TARGET_FILE:make_tube>")
+  SKINBAKE_MAKE_TUBE="$<TARGET_FILE:make_tube>"
+  SKINBAKE_PEAK_RSS="$<TARGET_FILE:peak_rss>")
 target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authoring skinbake_tinygltf GTest::gtest GTest::gtest_main
                       PkgConfig::OpenImageIO)
 
@@ -48,7 +51,7 @@ add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp)
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp)
 target_link_libraries(e2e_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 add_dependencies(e2e_tests skinbake make_tube)
 gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)

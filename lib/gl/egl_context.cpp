@@ -10,7 +10,7 @@
 #include <EGL/eglext.h>
 #include <fmt/format.h>
 
-#include "gl/dynamic_library.h"
+#include "core/dynamic_library.h"
 #include "gl/gl_backends.h"
 
 namespace skinbake::gl_detail {

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "gl/dynamic_library.h"
+#include "core/dynamic_library.h"
 #include "gl/gl_backends.h"
 
 namespace skinbake::gl_detail {

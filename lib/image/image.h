@@ -8,6 +8,8 @@
 
 namespace skinbake {
 
+enum class ImageFormat { kPng, kExr, kTiff, kJpeg };
+
 struct Image {
   int width = 0, height = 0;
   std::vector<float> rgba;   // width * height * 4, linear, straight (not premultiplied) alpha

@@ -1,5 +1,7 @@
 // Image files through OpenImageIO: frames out (PNG/JPEG/TIFF 8-bit sRGB, EXR half-float linear)
-// and textures in (any format OpenImageIO reads, from the bytes the importers kept).
+// and textures in (any format OpenImageIO reads, from the bytes the importers kept). OpenImageIO
+// itself sits in a module loaded at the first call that needs it (image_codec.h); when that
+// module cannot be loaded, those calls throw OutputError.
 #pragma once
 
 #include <cstddef>
@@ -12,8 +14,6 @@
 
 namespace skinbake {
 
-enum class ImageFormat { kPng, kExr, kTiff, kJpeg };
-
 // "png", "exr", "tif"/"tiff", "jpg"/"jpeg"; throws InputError otherwise.
 ImageFormat parse_image_format(const std::string& name);
 // The file extension, with the dot (".png").
@@ -25,12 +25,16 @@ struct WrittenFile {
   std::string sha256;
 };
 
+// zlib level of PNG frames unless told otherwise: README "Performance" has size against time.
+inline constexpr int kDefaultPngCompression = 2;
+
 // Writes `image` to `path` atomically (cache/atomic_file.h: checked writes, fsync, rename).
 // 8-bit formats hold sRGB-encoded colour; EXR holds linear half-float RGBA, plus Z when
-// `with_depth` and the image has depth. No time stamps or host names are written: same pixels,
-// same bytes. Throws OutputError.
+// `with_depth` and the image has depth; PNG is deflated at `png_compression` (0-9). No time
+// stamps or host names are written: same pixels, same bytes. Throws OutputError (InputError for a
+// compression level out of range).
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
-                        bool with_depth);
+                        bool with_depth, int png_compression = kDefaultPngCompression);
 
 // The largest image skinbake renders, and so reads back (per side).
 inline constexpr int kMaxImageSize = 16384;

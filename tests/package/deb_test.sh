@@ -35,6 +35,11 @@ check "info on the example, unprivileged" nobody "$bin" info "$source/examples/t
 check "bake on the example, unprivileged" nobody "$bin" bake "$source/examples/tube/tube.gltf" \
   /tmp/skinbake-deb-test-$$.pc2 --frames 0-3 --quiet
 rm -f /tmp/skinbake-deb-test-$$.pc2 /tmp/skinbake-deb-test-$$.pc2.json
+# The image codec module (OpenImageIO) is found where the package installs it, not in the build.
+check "render loads the packaged image codec module" bash -c "LD_DEBUG=files '$bin' render \
+  '$source/examples/tube/tube.gltf' '$tmp/frames' --frames 0 --size 32x32 --quiet 2>'$tmp/trace' \
+  && grep -q 'file=$tmp/root/usr/lib/.*libskinbake_image_codec.so .*dynamically loaded' '$tmp/trace' \
+  && test -s '$tmp/frames/frame_0000.png'"
 check "man page with one section per subcommand" \
   bash -c "grep -q '^\.SH SUBCOMMANDS' '$tmp/root/usr/share/man/man1/skinbake.1' && grep -q '^\.SS render' '$tmp/root/usr/share/man/man1/skinbake.1'"
 check "copyright notes" test -s "$tmp/root/usr/share/doc/skinbake/copyright"

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "support/temp_dir.h"
@@ -39,6 +40,11 @@ CommandResult run(const std::vector<std::string>& argv, const std::vector<std::s
   // Output goes to files rather than pipes so that large outputs cannot deadlock the child.
   TempDir dir;
   const std::string out_path = (dir / "stdout").string(), err_path = (dir / "stderr").string();
+  const std::string rss_path = (dir / "peak_rss").string();
+  // Without a signal to send, the child runs under peak_rss (support/peak_rss.cpp says why);
+  // a signal must reach the program itself.
+  std::vector<std::string> command = argv;
+  if (!signal) command.insert(command.begin(), {SKINBAKE_PEAK_RSS, rss_path});
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -49,7 +55,7 @@ CommandResult run(const std::vector<std::string>& argv, const std::vector<std::s
     dup2(out, 1);
     dup2(err, 2);
     std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    for (const std::string& a : command) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
     for (const std::string& e : env) putenv(const_cast<char*>(e.c_str()));
     execv(args[0], args.data());
@@ -73,7 +79,7 @@ CommandResult run(const std::vector<std::string>& argv, const std::vector<std::s
   }
   wait4(pid, &status, 0, &usage);
   CommandResult result;
-  result.max_rss_kb = usage.ru_maxrss;
+  result.max_rss_kb = signal ? usage.ru_maxrss : std::atol(read_file(rss_path).c_str());
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.out = read_file(out_path);
   result.err = read_file(err_path);

@@ -11,7 +11,7 @@ struct CommandResult {
   int exit_code = -1;  // -1 when killed by a signal
   std::string out;
   std::string err;
-  long max_rss_kb = 0;  // the child's peak resident set size
+  long max_rss_kb = 0;  // the program's own peak resident set size (support/peak_rss.cpp)
 };
 
 // `env` entries ("NAME=value") are added to the child's environment.

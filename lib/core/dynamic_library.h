@@ -1,9 +1,10 @@
-// A dlopen()ed shared library (RTLD_LOCAL: its symbols stay out of the global namespace, so two
-// GL implementations never mix). It is never dlclose()d: GL drivers leave threads and atexit
-// handlers behind and do not support being unloaded, and leak checkers need the module mapped
-// to name what it holds at exit.
+// A dlopen()ed shared library: the GL implementations (two never mix) and the image codec module
+// (image/image_codec.h). RTLD_LOCAL keeps its symbols out of the global namespace. It is never
+// dlclose()d: GL drivers leave threads and atexit handlers behind and do not support being
+// unloaded, and leak checkers need the module mapped to name what it holds at exit.
 #pragma once
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 

@@ -1,0 +1,70 @@
+// The boundary between libskinbake and its image codec module (libskinbake_image_codec.so), the
+// only code that links OpenImageIO. Debian's OpenImageIO maps about 260 shared libraries (OpenCV,
+// FFmpeg, GDAL, ...) before main() and triples start-up time and memory, so the module is
+// dlopen()ed at the first image read or write (image_io.cpp) and `info`, `bake` and cache `diff`
+// never map it. The module only encodes and decodes; where files go, what sizes are allowed and
+// how errors surface stay in image_io.cpp.
+//
+// Both sides are built together from this header (same compiler, same libstdc++), so the table
+// passes C++ types; kImageCodecAbi changes whenever a signature does.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "image/image.h"
+
+namespace skinbake {
+
+// Pixels ready to store, rows top to bottom: 8-bit sRGB with straight alpha for PNG and TIFF
+// (RGBA) and JPEG (RGB); linear floats for EXR (RGBA, or RGBAZ: stored as half-float).
+struct EncodeInput {
+  ImageFormat format = ImageFormat::kPng;
+  int width = 0, height = 0, channels = 0;
+  const std::uint8_t* bytes = nullptr;  // 8-bit formats
+  const float* floats = nullptr;        // EXR
+  int png_compression = 6;              // zlib level 0-9
+};
+
+// What a decoder declares before any pixel is allocated.
+struct ImageHeader {
+  int width = 0, height = 0, channels = 0;
+  std::size_t bytes_per_sample = 0;  // as stored in the file
+  std::string format;                // OpenImageIO's format name ("png", "openexr", ...)
+};
+
+// Called with the header before anything is allocated for the pixels; refuses the image by
+// throwing (the exception passes through the module to the caller).
+using HeaderCheck = std::function<void(const ImageHeader&)>;
+
+// 8-bit pixels with the channels the file has.
+struct Image8 {
+  int width = 0, height = 0, channels = 0;
+  std::vector<std::uint8_t> data;
+};
+
+// Every function returns "" on success, else a one-line reason (without the file name).
+struct ImageCodec {
+  int abi = 0;
+  // Encodes `input` into `encoded`. `name` picks the encoder by extension; TIFF is encoded through
+  // the file `scratch` (libtiff seeks back over what it wrote), read back, checked and removed.
+  std::string (*encode)(const std::string& name, const EncodeInput& input,
+                        const std::string& scratch, std::vector<unsigned char>& encoded);
+  // Decodes every channel of the file at `path` as floats.
+  std::string (*decode_file)(const std::string& path, const HeaderCheck& check, FileImage& image);
+  // Decodes `size` bytes as 8-bit; `name` lets the decoder guess the format by extension.
+  std::string (*decode_memory)(const std::string& name, const unsigned char* bytes,
+                               std::size_t size, const HeaderCheck& check, Image8& image);
+};
+
+inline constexpr int kImageCodecAbi = 1;
+inline constexpr const char* kImageCodecFile = "libskinbake_image_codec.so";
+
+// The module's one exported symbol.
+inline constexpr const char* kImageCodecSymbol = "skinbake_image_codec";
+extern "C" const ImageCodec* skinbake_image_codec();
+
+}  // namespace skinbake

@@ -1,0 +1,108 @@
+// The image codec module (image/image_codec.h) on OpenImageIO: built as its own shared object,
+// loaded on first use, so that only commands that touch images map OpenImageIO's libraries.
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <memory>
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include "image/image_codec.h"
+
+namespace skinbake {
+namespace {
+
+std::string or_unknown(std::string why) {
+  return why.empty() ? "unknown error" : why;
+}
+
+void check_header(const OIIO::ImageInput& in, const HeaderCheck& check) {
+  const OIIO::ImageSpec& spec = in.spec();
+  if (check)
+    check(
+        ImageHeader{spec.width, spec.height, spec.nchannels, spec.format.size(), in.format_name()});
+}
+
+std::string decode_file(const std::string& path, const HeaderCheck& check, FileImage& image) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) return "unreadable image: " + or_unknown(OIIO::geterror());
+  check_header(*in, check);
+  const OIIO::ImageSpec& spec = in->spec();
+  image = FileImage{spec.width, spec.height, spec.nchannels, {}};
+  image.data.resize(size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data()))
+    return "unreadable image: " + or_unknown(in->geterror());
+  return {};
+}
+
+std::string decode_memory(const std::string& name, const unsigned char* bytes, std::size_t size,
+                          const HeaderCheck& check, Image8& image) {
+  OIIO::Filesystem::IOMemReader reader(bytes, size);
+  auto in = OIIO::ImageInput::open(name, nullptr, &reader);
+  if (!in) return "cannot be decoded: " + or_unknown(OIIO::geterror());
+  check_header(*in, check);
+  const OIIO::ImageSpec& spec = in->spec();
+  image = Image8{spec.width, spec.height, spec.nchannels, {}};
+  image.data.resize(size_t(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, image.data.data()))
+    return "cannot be decoded: " + or_unknown(in->geterror());
+  return {};
+}
+
+std::string encode(const std::string& name, const EncodeInput& input, const std::string& scratch,
+                   std::vector<unsigned char>& encoded) {
+  auto out = OIIO::ImageOutput::create(name);
+  if (!out) return "OpenImageIO cannot write this format: " + or_unknown(OIIO::geterror());
+  // TIFF goes through a scratch file: libtiff seeks back over what it wrote, and OpenImageIO
+  // 2.4's memory proxy then loses the directory.
+  const bool in_memory = input.format != ImageFormat::kTiff && out->supports("ioproxy");
+  OIIO::Filesystem::IOVecOutput memory(encoded);
+  if (in_memory) out->set_ioproxy(&memory);
+  const std::string target = in_memory ? name : scratch;
+  const bool exr = input.format == ImageFormat::kExr;
+  OIIO::ImageSpec spec(input.width, input.height, input.channels,
+                       exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
+  if (input.channels >= 4) spec.alpha_channel = 3;
+  if (exr) {
+    spec.channelnames = {"R", "G", "B", "A"};
+    if (input.channels == 5) {
+      spec.channelnames.push_back("Z");
+      spec.z_channel = 4;
+    }
+    spec.attribute("compression", "zip");
+  } else {
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    if (input.format == ImageFormat::kJpeg) spec.attribute("Compression", "jpeg:95");
+    if (input.format == ImageFormat::kPng)
+      spec.attribute("png:compressionLevel", input.png_compression);
+  }
+  bool ok = out->open(target, spec);
+  ok = ok && (exr ? out->write_image(OIIO::TypeDesc::FLOAT, input.floats)
+                  : out->write_image(OIIO::TypeDesc::UINT8, input.bytes));
+  ok = out->close() && ok;
+  std::string why = ok ? std::string() : or_unknown(out->geterror());
+  if (!in_memory) {
+    std::ifstream in(scratch, std::ios::binary);
+    encoded.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    in.close();
+    FileImage back;
+    if (why.empty()) why = decode_file(scratch, {}, back);
+    if (why.empty() && (back.width != input.width || back.height != input.height))
+      why = "the encoded image does not read back at its size";
+    std::remove(scratch.c_str());
+  }
+  if (why.empty() && encoded.empty()) why = "the encoder wrote nothing";
+  return why;
+}
+
+const ImageCodec kCodec{kImageCodecAbi, encode, decode_file, decode_memory};
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const ImageCodec* skinbake_image_codec() {
+  return &kCodec;
+}
+
+}  // namespace skinbake
