@@ -1,57 +1,87 @@
-// Render throughput (Google Benchmark; not a test): frames per second of the largest shared
-// asset (BrainStem) at 512x512 and 1024x1024, MSAA 4, PNG and EXR, with the time split between
-// skinning+drawing+readback and encoding, beside a run that skips encoding.
+// Render throughput (Google Benchmark; not a test), MSAA 4:
+//  - Draw/<asset>/<side>: frames per second of skinning + drawing + readback alone ("no encoding"),
+//    and with each frame encoded on the drawing thread (png, exr), with the time split between
+//    the two;
+//  - EncodePng/<level>: one CesiumMan 1024x1024 frame deflated at zlib level 0-9: time and bytes
+//    (the table behind --png-compression's default);
+//  - Sequence/<asset>: render_sequence() as `skinbake render` runs it (drawing pipelined with
+//    readback, encoding on the writer threads), 30 frames at 1024x1024 PNG: its fps against the
+//    Draw "no_encoding" fps says whether a render is bound by drawing.
 //   build/bench/render_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <filesystem>
+#include <map>
 
 #include "anim/frame_range.h"
 #include "gl/gl_context.h"
 #include "image/image_io.h"
 #include "import/load_scene.h"
+#include "render/render_sequence.h"
 #include "render/renderer.h"
 
 namespace skinbake {
 namespace {
 
-const std::string kBrainStem =
-    std::string(SKINBAKE_SHARED_ASSETS) + "/gltf/BrainStem/BrainStem.glb";
+const std::string kAssets = SKINBAKE_SHARED_ASSETS;
+const std::string kBrainStem = kAssets + "/gltf/BrainStem/BrainStem.glb";
+const std::string kCesiumMan = kAssets + "/gltf/CesiumMan/CesiumMan.gltf";
 constexpr int kFrames = 10;
+constexpr int kNoEncoding = -1;
 
-// range(0): image side; format: -1 = no encoding, else ImageFormat.
-void BM_RenderBrainStem(benchmark::State& state, int format) {
-  if (!std::filesystem::exists(kBrainStem)) {
+const std::filesystem::path kOut = std::filesystem::temp_directory_path() / "skinbake_render_bench";
+
+// Scenes stay loaded across benchmarks, and one GL context serves them all.
+const Scene* scene_or_skip(const std::string& path, benchmark::State& state) {
+  static std::map<std::string, Scene> scenes;
+  if (!std::filesystem::exists(path)) {
     state.SkipWithError("shared assets not found");
-    return;
+    return nullptr;
   }
-  Diagnostics diagnostics;
-  static const Scene scene = load_scene(kBrainStem, diagnostics);
+  auto it = scenes.find(path);
+  if (it == scenes.end()) {
+    Diagnostics diagnostics;
+    it = scenes.emplace(path, load_scene(path, diagnostics)).first;
+  }
+  return &it->second;
+}
+void make_context_current() {
   static const std::unique_ptr<GlContext> context = create_gl_context(GlOptions{});
-  RenderSettings settings;
-  settings.width = settings.height = static_cast<int>(state.range(0));
-  settings.msaa = 4;
-  Renderer renderer(scene, settings, diagnostics);
+}
+
+Camera auto_camera(Renderer& renderer, const Scene& scene) {
   Bounds bounds;
   for (int f = 0; f < kFrames; ++f) {
     const Bounds b = renderer.bounds(sample_clip(scene, scene.clips[0], f / 30.0));
     bounds.add(b.lo), bounds.add(b.hi);
   }
-  const Camera camera = frame_bounds(bounds, "auto", 40.0, 1.0);
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / "skinbake_render_bench";
+  return frame_bounds(bounds, "auto", 40.0, 1.0);
+}
+
+// range(0): image side; format: kNoEncoding, else an ImageFormat encoded on this thread.
+void BM_Draw(benchmark::State& state, const std::string& asset, int format) {
+  const Scene* scene = scene_or_skip(asset, state);
+  if (!scene) return;
+  make_context_current();
+  Diagnostics diagnostics;
+  RenderSettings settings;
+  settings.width = settings.height = static_cast<int>(state.range(0));
+  settings.msaa = 4;
+  Renderer renderer(*scene, settings, diagnostics);
+  const Camera camera = auto_camera(renderer, *scene);
+  std::filesystem::create_directories(kOut);
   double drawing = 0, encoding = 0;
   using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
     for (int f = 0; f < kFrames; ++f) {
       auto start = Clock::now();
-      const Image image = renderer.render(sample_clip(scene, scene.clips[0], f / 30.0), camera);
+      const Image image = renderer.render(sample_clip(*scene, scene->clips[0], f / 30.0), camera);
       drawing += std::chrono::duration<double>(Clock::now() - start).count();
-      if (format < 0) continue;
+      if (format == kNoEncoding) continue;
       start = Clock::now();
-      write_image(out.string() + image_extension(static_cast<ImageFormat>(format)),
-                  static_cast<ImageFormat>(format), image, false);
+      const auto as = static_cast<ImageFormat>(format);
+      write_image(kOut / (std::string("draw") + image_extension(as)), as, image, false);
       encoding += std::chrono::duration<double>(Clock::now() - start).count();
     }
   }
@@ -61,21 +91,78 @@ void BM_RenderBrainStem(benchmark::State& state, int format) {
   state.counters["encode_ms"] = 1e3 * encoding / frames;
 }
 
-BENCHMARK_CAPTURE(BM_RenderBrainStem, no_encoding, -1)
+// range(0): zlib level.
+void BM_EncodePng(benchmark::State& state) {
+  const Scene* scene = scene_or_skip(kCesiumMan, state);
+  if (!scene) return;
+  make_context_current();
+  static Image image;
+  if (image.rgba.empty()) {
+    Diagnostics diagnostics;
+    RenderSettings settings;
+    settings.width = settings.height = 1024;
+    settings.msaa = 4;
+    Renderer renderer(*scene, settings, diagnostics);
+    const Camera camera = auto_camera(renderer, *scene);
+    image = renderer.render(sample_clip(*scene, scene->clips[0], 0.5), camera);
+  }
+  std::filesystem::create_directories(kOut);
+  WrittenFile written;
+  for (auto _ : state)
+    written = write_image(kOut / "level.png", ImageFormat::kPng, image, false,
+                          static_cast<int>(state.range(0)));
+  state.counters["bytes"] = static_cast<double>(written.bytes);
+}
+
+void BM_Sequence(benchmark::State& state, const std::string& asset) {
+  const Scene* scene = scene_or_skip(asset, state);
+  if (!scene) return;
+  make_context_current();
+  RenderSequenceOptions options;
+  options.output_dir = kOut / "sequence";
+  options.frames = "0-29";
+  options.settings.width = options.settings.height = 1024;
+  options.settings.msaa = 4;
+  Diagnostics diagnostics;
+  for (auto _ : state) render_sequence(*scene, options, diagnostics);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * 30, benchmark::Counter::kIsRate);
+}
+
+BENCHMARK_CAPTURE(BM_Draw, CesiumMan_no_encoding, kCesiumMan, kNoEncoding)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Sequence, CesiumMan, kCesiumMan)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Draw, CesiumMan_png, kCesiumMan, static_cast<int>(ImageFormat::kPng))
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->UseRealTime();
+BENCHMARK(BM_EncodePng)->DenseRange(0, 9)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK_CAPTURE(BM_Draw, BrainStem_no_encoding, kBrainStem, kNoEncoding)
     ->Arg(512)
     ->Arg(1024)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RenderBrainStem, png, static_cast<int>(ImageFormat::kPng))
+BENCHMARK_CAPTURE(BM_Draw, BrainStem_png, kBrainStem, static_cast<int>(ImageFormat::kPng))
     ->Arg(512)
     ->Arg(1024)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RenderBrainStem, exr, static_cast<int>(ImageFormat::kExr))
+BENCHMARK_CAPTURE(BM_Draw, BrainStem_exr, kBrainStem, static_cast<int>(ImageFormat::kExr))
     ->Arg(512)
     ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Sequence, BrainStem, kBrainStem)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();

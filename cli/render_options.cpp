@@ -58,6 +58,9 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
                  "linear (linear blend) or dq (dual quaternion: keeps the volume of bent joints)")
       ->capture_default_str();
   cmd.add_flag("--depth", o.depth, "EXR: add a Z channel (eye distance)");
+  cmd.add_option("--png-compression", o.png_compression,
+                 "PNG: zlib level, 0 (none, fastest) to 9 (smallest, slowest)")
+      ->capture_default_str();
   cmd.add_flag("--resume", o.resume, "Skip frames whose files already exist");
   cmd.add_option("--gl", o.gl, "GL backend: auto, egl or osmesa")->capture_default_str();
   cmd.add_option("--device", o.device, "EGL device index");
@@ -87,15 +90,20 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
     throw InputError(fmt::format("--fov {} is outside 1..179 degrees", o.fov));
   options.fov = o.fov;
   options.depth = o.depth;
+  if (o.png_compression < 0 || o.png_compression > 9)
+    throw InputError(fmt::format("--png-compression must be 0 to 9, not {}", o.png_compression));
+  options.png_compression = o.png_compression;
   options.resume = o.resume;
   options.gl = GlOptions{parse_gl_backend(o.gl), o.device};
-  options.command_options = {
-      {"clip", o.frames.clip}, {"fps", o.frames.fps},  {"frames", o.frames.frames},
-      {"size", o.size},        {"format", o.format},   {"pattern", o.pattern},
-      {"camera", o.camera},    {"fov", o.fov},         {"background", o.background},
-      {"msaa", o.msaa},        {"shading", o.shading}, {"skinning", o.skinning},
-      {"depth", o.depth},      {"resume", o.resume},   {"gl", o.gl},
-      {"device", o.device}};
+  options.command_options = {{"clip", o.frames.clip},      {"fps", o.frames.fps},
+                             {"frames", o.frames.frames},  {"size", o.size},
+                             {"format", o.format},         {"pattern", o.pattern},
+                             {"camera", o.camera},         {"fov", o.fov},
+                             {"background", o.background}, {"msaa", o.msaa},
+                             {"shading", o.shading},       {"skinning", o.skinning},
+                             {"depth", o.depth},           {"png_compression", o.png_compression},
+                             {"resume", o.resume},         {"gl", o.gl},
+                             {"device", o.device}};
   return options;
 }
 

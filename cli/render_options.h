@@ -17,7 +17,7 @@ struct RenderCliOptions {
   std::string background = "0.46,0.46,0.46", shading = "lit", gl = "auto", skinning = "linear";
   FrameOptions frames;
   double fov = 40.0;
-  int msaa = 4, device = -1;
+  int msaa = 4, device = -1, png_compression = kDefaultPngCompression;
   bool depth = false, resume = false, quiet = false, verbose = false;
 };
 

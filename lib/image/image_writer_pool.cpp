@@ -2,8 +2,8 @@
 
 namespace skinbake {
 
-ImageWriterPool::ImageWriterPool(int threads, int max_queued)
-    : max_queued_(static_cast<size_t>(std::max(1, max_queued))) {
+ImageWriterPool::ImageWriterPool(int threads, int max_queued, int png_compression)
+    : max_queued_(static_cast<size_t>(std::max(1, max_queued))), png_compression_(png_compression) {
   for (int t = 0; t < std::max(1, threads); ++t) threads_.emplace_back([this] { work(); });
 }
 
@@ -54,7 +54,7 @@ void ImageWriterPool::work() {
     std::exception_ptr error;
     WrittenFile file;
     try {
-      file = write_image(job.path, job.format, job.image, job.with_depth);
+      file = write_image(job.path, job.format, job.image, job.with_depth, png_compression_);
     } catch (...) {
       error = std::current_exception();
     }

@@ -18,7 +18,8 @@ namespace skinbake {
 
 class ImageWriterPool {
  public:
-  ImageWriterPool(int threads, int max_queued);
+  // PNG frames are deflated at `png_compression` (0-9).
+  ImageWriterPool(int threads, int max_queued, int png_compression = kDefaultPngCompression);
   ~ImageWriterPool();  // waits for the queue; errors after finish() are dropped
   ImageWriterPool(const ImageWriterPool&) = delete;
   ImageWriterPool& operator=(const ImageWriterPool&) = delete;
@@ -49,6 +50,7 @@ class ImageWriterPool {
   std::deque<Job> queue_;
   int busy_ = 0;
   size_t max_queued_;
+  int png_compression_;
   bool stopping_ = false;
   std::exception_ptr error_;
   std::vector<std::thread> threads_;

@@ -196,7 +196,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
       todo.push_back(frame);
   }
   const int threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
-  ImageWriterPool writers(threads, 2 * threads);
+  ImageWriterPool writers(threads, 2 * threads, options.png_compression);
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
     while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight) {

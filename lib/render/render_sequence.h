@@ -26,6 +26,7 @@ struct RenderSequenceOptions {
   std::string camera = "auto";         // a view (camera.h) or the name of a node to look through
   double fov = 40.0;                   // vertical, degrees
   bool depth = false;                  // EXR: add a Z channel
+  int png_compression = kDefaultPngCompression;  // zlib level 0-9
   bool resume = false;  // skip frames whose files exist (complete: they are renamed into place)
   GlOptions gl;
   bool rest_pose = false;  // one frame (0) of the rest pose instead of the clip's frames

@@ -288,6 +288,29 @@ TEST(CliRender, TiffAndJpegToo) {
   }
 }
 
+TEST(CliRender, PngCompressionTradesSizeForTimeNotPixels) {
+  test::TempDir dir;
+  std::vector<std::uintmax_t> bytes;
+  std::vector<test::ReadImage> images;
+  for (const char* level : {"0", "2", "9"}) {
+    const auto r = run_skinbake({"render", kTube, (dir / level).string(), "--size", "128x128",
+                                 "--frames", "3", "--png-compression", level, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto file = dir / level / "frame_0003.png";
+    bytes.push_back(std::filesystem::file_size(file));
+    images.push_back(test::read_image(file));
+    const nlohmann::json manifest =
+        nlohmann::json::parse(test::read_file(dir / level / "manifest.json"));
+    EXPECT_EQ(manifest["options"]["png_compression"], std::atoi(level));
+  }
+  // Level 0 stores the rows as they are (128 x (1 + 128 x 4) bytes and more); 9 deflates hardest.
+  EXPECT_GT(bytes[0], 128u * (1 + 128 * 4));
+  EXPECT_LT(bytes[1], bytes[0] / 4);
+  EXPECT_LE(bytes[2], bytes[1]);
+  for (size_t i = 1; i < images.size(); ++i)
+    EXPECT_EQ(images[i].pixels, images[0].pixels) << "PNG is lossless at every level";
+}
+
 TEST(CliRender, CameraNodeOfTheAssetBringsItsFieldOfView) {
   SKIP_WITHOUT_SHARED_ASSETS();
   // simpleBone.dae has a camera: xfov 49.13434 degrees, aspect 1.777778, so the vertical field of
@@ -334,7 +357,9 @@ TEST(CliRender, BadOptionsExitTwo) {
                                               {"--msaa", "3"},
                                               {"--shading", "toon"},
                                               {"--background", "red"},
-                                              {"--fov", "200"}}) {
+                                              {"--fov", "200"},
+                                              {"--png-compression", "10"},
+                                              {"--png-compression", "-1"}}) {
     std::vector<std::string> args = {"render", kTube, dir.path().string()};
     args.insert(args.end(), bad.begin(), bad.end());
     EXPECT_EQ(run_skinbake(args).exit_code, 2) << bad[0] << " " << bad[1];
