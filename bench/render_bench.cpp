@@ -46,8 +46,9 @@ const Scene* scene_or_skip(const std::string& path, benchmark::State& state) {
   }
   return &it->second;
 }
-void make_context_current() {
-  static const std::unique_ptr<GlContext> context = create_gl_context(GlOptions{});
+// render_sequence() makes (and drops) its own context, so each benchmark makes its own too.
+std::unique_ptr<GlContext> make_context() {
+  return create_gl_context(GlOptions{});
 }
 
 Camera auto_camera(Renderer& renderer, const Scene& scene) {
@@ -63,7 +64,7 @@ Camera auto_camera(Renderer& renderer, const Scene& scene) {
 void BM_Draw(benchmark::State& state, const std::string& asset, int format) {
   const Scene* scene = scene_or_skip(asset, state);
   if (!scene) return;
-  make_context_current();
+  const auto context = make_context();
   Diagnostics diagnostics;
   RenderSettings settings;
   settings.width = settings.height = static_cast<int>(state.range(0));
@@ -95,9 +96,9 @@ void BM_Draw(benchmark::State& state, const std::string& asset, int format) {
 void BM_EncodePng(benchmark::State& state) {
   const Scene* scene = scene_or_skip(kCesiumMan, state);
   if (!scene) return;
-  make_context_current();
   static Image image;
   if (image.rgba.empty()) {
+    const auto context = make_context();
     Diagnostics diagnostics;
     RenderSettings settings;
     settings.width = settings.height = 1024;
@@ -117,16 +118,26 @@ void BM_EncodePng(benchmark::State& state) {
 void BM_Sequence(benchmark::State& state, const std::string& asset) {
   const Scene* scene = scene_or_skip(asset, state);
   if (!scene) return;
-  make_context_current();
   RenderSequenceOptions options;
   options.output_dir = kOut / "sequence";
   options.frames = "0-29";
   options.settings.width = options.settings.height = 1024;
   options.settings.msaa = 4;
   Diagnostics diagnostics;
-  for (auto _ : state) render_sequence(*scene, options, diagnostics);
-  state.counters["fps"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * 30, benchmark::Counter::kIsRate);
+  // steady_fps: from the first frame written to the last, without the set-up (context, shader
+  // compilation, camera pass, loading the image codec), as the Draw benchmarks count.
+  using Clock = std::chrono::steady_clock;
+  double steady = 0;
+  for (auto _ : state) {
+    Clock::time_point first;
+    render_sequence(*scene, options, diagnostics, [&](int done, int) {
+      if (done == 1) first = Clock::now();
+    });
+    steady += std::chrono::duration<double>(Clock::now() - first).count();
+  }
+  const double frames = static_cast<double>(state.iterations()) * 30;
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["steady_fps"] = (frames - state.iterations()) / steady;
 }
 
 BENCHMARK_CAPTURE(BM_Draw, CesiumMan_no_encoding, kCesiumMan, kNoEncoding)

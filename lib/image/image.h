@@ -12,7 +12,9 @@ enum class ImageFormat { kPng, kExr, kTiff, kJpeg };
 
 struct Image {
   int width = 0, height = 0;
-  std::vector<float> rgba;   // width * height * 4, linear, straight (not premultiplied) alpha
+  // width * height * 4, linear, associated (premultiplied) alpha: what blending and MSAA resolve
+  // give. EXR stores it so; 8-bit files get straight alpha, PNG's and TIFF's convention.
+  std::vector<float> rgba;
   std::vector<float> depth;  // empty or width * height, eye-space distance in scene units
 };
 

@@ -20,7 +20,8 @@
 namespace skinbake {
 
 // Pixels ready to store, rows top to bottom: 8-bit sRGB with straight alpha for PNG and TIFF
-// (RGBA) and JPEG (RGB); linear floats for EXR (RGBA, or RGBAZ: stored as half-float).
+// (RGBA) and JPEG (RGB); linear floats with associated alpha for EXR (RGBA, or RGBAZ: stored as
+// half-float).
 struct EncodeInput {
   ImageFormat format = ImageFormat::kPng;
   int width = 0, height = 0, channels = 0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -44,6 +45,54 @@ const char* image_extension(ImageFormat format) {
 float linear_to_srgb(float linear) {
   const float c = std::clamp(linear, 0.0f, 1.0f);
   return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+
+namespace {
+
+// thresholds[v]: the least linear value whose code is v (v = 1..255), found by bisection over
+// the bit patterns of positive floats (ordered like their values) on linear_to_srgb itself, so
+// the tables agree with it exactly; bucket[i]: the code of i / 4096. The curve is steepest at 0
+// (12.92 x 255 codes per unit), so the walk up from bucket[i] takes at most one step.
+struct SrgbTables {
+  static constexpr int kBuckets = 4096;
+  float thresholds[257];
+  std::uint8_t bucket[kBuckets + 1];
+
+  static long code(float x) { return std::lround(linear_to_srgb(x) * 255.0f); }
+  static float from_bits(std::uint32_t bits) {
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+  }
+
+  SrgbTables() {
+    const float one = 1.0f;
+    std::uint32_t one_bits;
+    std::memcpy(&one_bits, &one, sizeof one);
+    thresholds[0] = 0.0f;
+    for (int v = 1; v <= 255; ++v) {
+      std::uint32_t lo = 0, hi = one_bits;  // code(lo) < v <= code(hi)
+      while (hi - lo > 1) {
+        const std::uint32_t mid = lo + (hi - lo) / 2;
+        (code(from_bits(mid)) >= v ? hi : lo) = mid;
+      }
+      thresholds[v] = from_bits(hi);
+    }
+    thresholds[256] = 2.0f;  // above every value that gets this far
+    for (int i = 0; i <= kBuckets; ++i)
+      bucket[i] = static_cast<std::uint8_t>(code(static_cast<float>(i) / kBuckets));
+  }
+};
+
+}  // namespace
+
+std::uint8_t linear_to_srgb8(float linear) {
+  static const SrgbTables tables;
+  if (!(linear > 0.0f)) return 0;  // NaN too
+  if (linear >= 1.0f) return 255;
+  int v = tables.bucket[static_cast<int>(linear * SrgbTables::kBuckets)];
+  while (linear >= tables.thresholds[v + 1]) ++v;
+  return static_cast<std::uint8_t>(v);
 }
 
 float srgb_to_linear(float s) {
@@ -103,6 +152,16 @@ const ImageCodec& codec() {
 
 }  // namespace
 
+std::future<void> prefetch_image_codec() {
+  return std::async(std::launch::async, [] {
+    try {
+      codec();
+    } catch (const Error&) {
+      // reported by the first call that needs the codec
+    }
+  });
+}
+
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
                         bool with_depth, int png_compression) {
   if (png_compression < 0 || png_compression > 9)
@@ -123,9 +182,12 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
     input.channels = format == ImageFormat::kJpeg ? 3 : 4;  // JPEG has no alpha
     bytes.resize(pixels * input.channels);
     for (size_t p = 0; p < pixels; ++p) {
+      // Straight alpha, undone in linear light before the sRGB encoding (JPEG keeps the colour
+      // composited over black).
+      const float alpha = image.rgba[p * 4 + 3];
+      const float unassociate = input.channels == 4 && alpha > 0.0f && alpha < 1.0f ? 1 / alpha : 1;
       for (int c = 0; c < 3; ++c)
-        bytes[p * input.channels + c] =
-            static_cast<std::uint8_t>(std::lround(linear_to_srgb(image.rgba[p * 4 + c]) * 255.0f));
+        bytes[p * input.channels + c] = linear_to_srgb8(image.rgba[p * 4 + c] * unassociate);
       if (input.channels == 4)
         bytes[p * 4 + 3] = static_cast<std::uint8_t>(
             std::lround(std::clamp(image.rgba[p * 4 + 3], 0.0f, 1.0f) * 255.0f));

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <future>
 #include <optional>
 #include <string>
 
@@ -39,6 +40,11 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
 // The largest image skinbake renders, and so reads back (per side).
 inline constexpr int kMaxImageSize = 16384;
 
+// Starts loading the image codec module on another thread, so that its 0.2-0.3 s of dynamic
+// linking overlaps the caller's set-up (GL context, camera pass); the returned future waits for
+// it. Errors are left for the first real image call to report.
+std::future<void> prefetch_image_codec();
+
 // Reads every pixel of an image file as floats. Throws InputError naming the file when it does
 // not open, does not decode to its end, or declares a size beyond kMaxImageSize per side, 16
 // channels, the memory budget (core/memory_budget.h) or, for PNG, what its bytes can inflate to
@@ -55,6 +61,9 @@ DecodedImage decode_texture(const TextureImage& texture, const std::string& what
 
 // Linear to sRGB transfer function, [0, 1] -> [0, 1].
 float linear_to_srgb(float linear);
+// The 8-bit sRGB code of a linear value: lround(linear_to_srgb(linear) * 255), from tables (a
+// 1024² frame has 3 M samples, and std::pow per sample cost more than deflating them). NaN -> 0.
+std::uint8_t linear_to_srgb8(float linear);
 // Its inverse, per channel.
 float srgb_to_linear(float srgb);
 glm::vec3 srgb_to_linear(glm::vec3 srgb);

@@ -74,9 +74,17 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
     spec.attribute("compression", "zip");
   } else {
     spec.attribute("oiio:ColorSpace", "sRGB");
+    // The samples come with straight alpha (image_io.cpp undoes the association in linear light);
+    // without this OpenImageIO would divide the sRGB values by alpha once more.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     if (input.format == ImageFormat::kJpeg) spec.attribute("Compression", "jpeg:95");
-    if (input.format == ImageFormat::kPng)
+    if (input.format == ImageFormat::kPng) {
       spec.attribute("png:compressionLevel", input.png_compression);
+      // The "up" row filter alone (PNG_FILTER_UP): on rendered frames it deflates as well as
+      // libpng's default adaptive choice among all five filters, in two thirds of the time
+      // (bench/render_bench EncodePng; README "Performance").
+      spec.attribute("png:filter", 0x20);
+    }
   }
   bool ok = out->open(target, spec);
   ok = ok && (exr ? out->write_image(OIIO::TypeDesc::FLOAT, input.floats)

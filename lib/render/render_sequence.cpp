@@ -102,6 +102,8 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   };
 
   RenderSequenceReport report;
+  // The image codec links in while the context is made and the camera pass runs.
+  const std::future<void> codec_loading = prefetch_image_codec();
   const std::unique_ptr<GlContext> context = create_gl_context(options.gl);
   report.gl = context->info();
   Renderer renderer(scene, settings, diagnostics);

@@ -175,7 +175,9 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);  // back faces are drawn, lit with the flipped normal
   if (samples_ > 1) glEnable(GL_MULTISAMPLE);
-  const glm::vec4 bg = settings_.background;
+  // Images carry associated alpha (image/image.h), which MSAA resolve gives anyway.
+  const glm::vec4 bg(glm::vec3(settings_.background) * settings_.background.a,
+                     settings_.background.a);
   glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
   const float no_distance[4] = {0, 0, 0, 0};
   glClearBufferfv(GL_COLOR, 1, no_distance);

@@ -112,6 +112,49 @@ TEST(CliRender, TransparentBackgroundAndLinearExr) {
   EXPECT_GT(opaque, 50u);
 }
 
+TEST(CliRender, PngStoresStraightAlphaAndExrAssociatedAlpha) {
+  test::TempDir dir;
+  // A half-transparent grey background: sRGB 0.5 is stored as 128 with alpha 128 in the PNG (127
+  // or 128: the RGBA16F framebuffer holds 0.107 to 4 digits), and as linear 0.214 x 0.5 with
+  // alpha 0.5 in the EXR. Dividing the sRGB value by alpha once more would store 253.
+  for (const char* format : {"png", "exr"}) {
+    const auto r =
+        run_skinbake({"render", kTube, (dir / format).string(), "--size", "64x64", "--frames", "9",
+                      "--background", "0.5,0.5,0.5,0.5", "--format", format, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const test::ReadImage png = test::read_image(dir / "png/frame_0009.png", /*as_stored=*/true);
+  const test::ReadImage exr = test::read_image(dir / "exr/frame_0009.exr");
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_NEAR(png.at(0, 0, c), 128.0f / 255, 1.0f / 255);
+    EXPECT_NEAR(exr.at(0, 0, c), srgb_to_linear(0.5f) * 0.5f, 1e-3f);
+  }
+  EXPECT_EQ(png.at(0, 0, 3), 128.0f / 255);
+  EXPECT_EQ(exr.at(0, 0, 3), 0.5f);
+  // Edge pixels of an MSAA render on a transparent background hold partial coverage: the PNG's
+  // colour is the EXR's colour divided by its alpha, then sRGB-encoded.
+  for (const char* format : {"png", "exr"}) {
+    const auto r = run_skinbake({"render", kTube, (dir / "edge" / format).string(), "--size",
+                                 "64x64", "--frames", "9", "--background", "transparent",
+                                 "--format", format, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const test::ReadImage edge_png = test::read_image(dir / "edge/png/frame_0009.png", true);
+  const test::ReadImage edge_exr = test::read_image(dir / "edge/exr/frame_0009.exr");
+  size_t edges = 0;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const float alpha = edge_exr.at(x, y, 3);
+      if (alpha < 0.2f || alpha > 0.8f) continue;  // half float: keep the division well posed
+      ++edges;
+      EXPECT_NEAR(edge_png.at(x, y, 3), alpha, 1.0f / 255);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(edge_png.at(x, y, c), linear_to_srgb(edge_exr.at(x, y, c) / alpha), 4.0f / 255)
+            << x << "," << y;
+    }
+  EXPECT_GT(edges, 5u);
+}
+
 TEST(CliRender, DeterministicAndBackendsAgree) {
   test::TempDir dir;
   for (const char* run : {"egl1", "egl2", "osmesa"}) {

@@ -7,8 +7,10 @@
 
 namespace skinbake::test {
 
-ReadImage read_image(const std::filesystem::path& path) {
-  auto in = OIIO::ImageInput::open(path.string());
+ReadImage read_image(const std::filesystem::path& path, bool as_stored) {
+  OIIO::ImageSpec config;
+  if (as_stored) config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path.string(), &config);
   if (!in) throw std::runtime_error("cannot read " + path.string() + ": " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   ReadImage image;

@@ -14,8 +14,9 @@ struct ReadImage {
   }
 };
 
-// Throws std::runtime_error when the file cannot be read.
-ReadImage read_image(const std::filesystem::path& path);
+// Throws std::runtime_error when the file cannot be read. OpenImageIO multiplies the colour of
+// files with straight alpha (PNG, TIFF) by their alpha on reading; `as_stored` keeps it as stored.
+ReadImage read_image(const std::filesystem::path& path, bool as_stored = false);
 
 // Pixels whose colour differs from `background` (RGB) by more than 2/255 in some channel.
 std::vector<bool> silhouette(const ReadImage& image, const float background[3]);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include "core/error.h"
@@ -32,6 +34,32 @@ TEST(ImageIo, EightBitFilesAreSrgbAndExrIsLinear) {
   EXPECT_NEAR(test::read_image(dir / "a.exr").at(1, 1, 0), 0.21586f, 1e-3f);  // half float
   EXPECT_NEAR(linear_to_srgb(0.0031308f), 0.04045f, 1e-5f);
   EXPECT_FLOAT_EQ(linear_to_srgb(1.0f), 1.0f);
+}
+
+TEST(ImageIo, TableDrivenSrgbCodesEqualTheTransferFunction) {
+  // Every 61st float bit pattern from 0 to 1 (17 M values, each of the 255 steps many times),
+  // plus the values around each code's threshold.
+  const auto direct = [](float x) {
+    return static_cast<int>(std::lround(linear_to_srgb(x) * 255.0f));
+  };
+  size_t checked = 0, wrong = 0;
+  for (std::uint32_t bits = 0; bits <= 0x3f800000u; bits += 61) {
+    float x;
+    std::memcpy(&x, &bits, sizeof x);
+    wrong += linear_to_srgb8(x) != direct(x);
+    ++checked;
+  }
+  for (int v = 0; v < 256; ++v) {
+    float x = srgb_to_linear((v + 0.5f) / 255.0f);
+    for (int step = 0; step < 64; ++step, x = std::nextafter(x, 0.0f), ++checked)
+      wrong += linear_to_srgb8(x) != direct(x);
+  }
+  EXPECT_EQ(wrong, 0u) << "of " << checked;
+  EXPECT_EQ(linear_to_srgb8(-1.0f), 0);
+  EXPECT_EQ(linear_to_srgb8(std::nanf("")), 0);
+  EXPECT_EQ(linear_to_srgb8(1.0f), 255);
+  EXPECT_EQ(linear_to_srgb8(7.0f), 255);
+  EXPECT_EQ(linear_to_srgb8(0.21586f), 128);
 }
 
 TEST(ImageIo, SamePixelsGiveSameBytes) {
