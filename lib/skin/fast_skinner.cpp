@@ -17,6 +17,9 @@ namespace {
 // entry is two 64-byte lines and blending is whole-vector work.
 constexpr int kEntry = 32;
 constexpr std::size_t kChunkVertices = 8192;
+constexpr std::size_t kFramesPerTask = 8;
+// Floats after each vertex array: the kernel loads a vertex's three floats as sixteen.
+constexpr std::size_t kPadding = 13;
 
 void store_entry(const glm::dmat4& m, float* entry) {
   const glm::dmat3 n = glm::transpose(glm::inverse(glm::dmat3(m)));
@@ -71,8 +74,12 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
     }
     // p = c0 * x + c1 * y + c2 * z + c3 over the blended columns, as one 16-lane multiply and
     // two halvings instead of twelve lane extractions.
-    const float x = s.positions[3 * i], y = s.positions[3 * i + 1], z = s.positions[3 * i + 2];
-    const Float16 xyz1 = {x, x, x, x, y, y, y, y, z, z, z, z, 1, 1, 1, 1};
+    // (x, y, z) read as sixteen floats (the arrays end in kPadding floats) and spread to
+    // (x x x x y y y y z z z z 1 1 1 1) by one two-source permute. Narrower loads made GCC widen
+    // through the stack, and the stalled store forwarding cost a third of the loop.
+    const Float16 xyz = load16(s.positions + 3 * i), ones = Float16{} + 1.0f;
+    const Float16 xyz1 =
+        __builtin_shufflevector(xyz, ones, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 16, 16, 16, 16);
     const Float16 terms = m * xyz1;
     const Float8 half = __builtin_shufflevector(terms, terms, 0, 1, 2, 3, 4, 5, 6, 7) +
                         __builtin_shufflevector(terms, terms, 8, 9, 10, 11, 12, 13, 14, 15);
@@ -85,9 +92,11 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
         n = glm::vec3(0.0f);
         continue;
       }
-      const float a = s.normals[3 * i], b = s.normals[3 * i + 1], c = s.normals[3 * i + 2];
-      const Float16 abc0 = {a, a, a, a, b, b, b, b, c, c, c, c, 0, 0, 0, 0};
-      const Float16 nterms = nm * abc0;
+      // The normal matrix's fourth column is zero, so lanes 12-15 may hold anything.
+      const Float16 abc = load16(s.normals + 3 * i);
+      const Float16 abc_ =
+          __builtin_shufflevector(abc, abc, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
+      const Float16 nterms = nm * abc_;
       const Float8 nhalf = __builtin_shufflevector(nterms, nterms, 0, 1, 2, 3, 4, 5, 6, 7) +
                            __builtin_shufflevector(nterms, nterms, 8, 9, 10, 11, 12, 13, 14, 15);
       const Float4 v = __builtin_shufflevector(nhalf, nhalf, 0, 1, 2, 3) +
@@ -138,8 +147,8 @@ struct FastSkinner::Prepared {
   std::size_t first = 0;  // first output vertex
   std::size_t count = 0;
   std::vector<std::uint32_t> order;  // prepared vertex -> mesh vertex
-  std::vector<float> positions;      // 3 per prepared vertex
-  std::vector<float> normals;        // 3 per prepared vertex, or empty
+  std::vector<float> positions;      // 3 per prepared vertex, then kPadding floats
+  std::vector<float> normals;        // the same, or empty
   struct Group {
     int influences;
     std::size_t begin, end;  // prepared vertices
@@ -197,8 +206,9 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
     }
     auto gather = [&](const std::vector<glm::vec3>& source, std::vector<float>& to) {
       if (source.empty()) return;
-      to.reserve(3 * p.count);
+      to.reserve(3 * p.count + kPadding);
       for (std::uint32_t v : p.order) to.insert(to.end(), {source[v].x, source[v].y, source[v].z});
+      to.resize(to.size() + kPadding, 0.0f);  // the kernel reads each vertex as sixteen floats
     };
     gather(mesh.positions, p.positions);
     gather(mesh.normals, p.normals);
@@ -258,53 +268,60 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
     out[f].positions.resize(vertices_);
     out[f].normals.resize(normals_ ? vertices_ : 0);
   }
-  const std::size_t chunks = chunks_.size();
+  // A task is one chunk of vertices for a run of frames: the chunk's inputs (about 40 bytes a
+  // vertex) are read from memory once and stay in cache for the run, so that a mesh larger than
+  // the caches costs its output writes, not its input reads, per frame.
+  const std::size_t chunks = chunks_.size(), frames = poses.size();
+  const std::size_t runs = (frames + kFramesPerTask - 1) / kFramesPerTask;
   pool_.start(
-      [this, chunks, &out](std::size_t task) {
-        const std::size_t f = task / chunks;
+      [this, chunks, frames, &out](std::size_t task) {
         const Chunk& chunk = chunks_[task % chunks];
-        const Prepared& p = meshes_[chunk.mesh];
-        const FrameInput& input = inputs_[f];
-        // Morph first (SPEC.md): this chunk's positions and normals plus the active deltas.
-        // Pointers to the chunk's first prepared vertex.
-        thread_local std::vector<float> morphed_positions, morphed_normals;
-        const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
-        const float* positions = p.positions.data() + at;
-        const float* normals = p.normals.empty() ? nullptr : p.normals.data() + at;
-        const auto& active = input.targets[chunk.mesh];
-        if (!active.empty()) {
-          morphed_positions.assign(positions, positions + n);
-          if (normals) morphed_normals.assign(normals, normals + n);
-          for (const auto& [t, w] : active) {
-            const Prepared::Target& target = p.targets[t];
-            if (!target.positions.empty())
-              for (std::size_t i = 0; i < n; ++i)
-                morphed_positions[i] += w * target.positions[at + i];
-            if (normals && !target.normals.empty())
-              for (std::size_t i = 0; i < n; ++i) morphed_normals[i] += w * target.normals[at + i];
-          }
-          positions = morphed_positions.data();
-          if (normals) normals = morphed_normals.data();
-        }
-        FrameVertices& frame = out[f];
-        for (const Prepared::Group& group : p.groups) {
-          const std::size_t begin = std::max(group.begin, chunk.begin);
-          const std::size_t end = std::min(group.end, chunk.end);
-          if (begin >= end) continue;
-          const std::size_t k = static_cast<std::size_t>(group.influences);
-          const Span span{input.palettes[palette_slot(chunk.mesh)].data(),
-                          group.joints.data() + k * (begin - group.begin),
-                          group.weights.data() + k * (begin - group.begin),
-                          positions + 3 * (begin - chunk.begin),
-                          normals ? normals + 3 * (begin - chunk.begin) : nullptr,
-                          p.order.data() + begin,
-                          end - begin,
-                          frame.positions.data() + p.first,
-                          normals_ ? frame.normals.data() + p.first : nullptr};
-          skin_kernel(group.influences, normals_, span);
-        }
+        const std::size_t first_frame = task / chunks * kFramesPerTask;
+        for (std::size_t f = first_frame; f < std::min(frames, first_frame + kFramesPerTask); ++f)
+          skin_chunk(chunk, inputs_[f], out[f]);
       },
-      poses.size() * chunks);
+      runs * chunks);
+}
+
+void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input,
+                             FrameVertices& frame) const {
+  const Prepared& p = meshes_[chunk.mesh];
+  // Morph first (SPEC.md): this chunk's positions and normals plus the active deltas.
+  // Pointers to the chunk's first prepared vertex.
+  thread_local std::vector<float> morphed_positions, morphed_normals;
+  const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
+  const float* positions = p.positions.data() + at;
+  const float* normals = p.normals.empty() ? nullptr : p.normals.data() + at;
+  const auto& active = input.targets[chunk.mesh];
+  if (!active.empty()) {
+    morphed_positions.assign(positions, positions + n + kPadding);  // with the padding
+    if (normals) morphed_normals.assign(normals, normals + n + kPadding);
+    for (const auto& [t, w] : active) {
+      const Prepared::Target& target = p.targets[t];
+      if (!target.positions.empty())
+        for (std::size_t i = 0; i < n; ++i) morphed_positions[i] += w * target.positions[at + i];
+      if (normals && !target.normals.empty())
+        for (std::size_t i = 0; i < n; ++i) morphed_normals[i] += w * target.normals[at + i];
+    }
+    positions = morphed_positions.data();
+    if (normals) normals = morphed_normals.data();
+  }
+  for (const Prepared::Group& group : p.groups) {
+    const std::size_t begin = std::max(group.begin, chunk.begin);
+    const std::size_t end = std::min(group.end, chunk.end);
+    if (begin >= end) continue;
+    const std::size_t k = static_cast<std::size_t>(group.influences);
+    const Span span{input.palettes[palette_slot(chunk.mesh)].data(),
+                    group.joints.data() + k * (begin - group.begin),
+                    group.weights.data() + k * (begin - group.begin),
+                    positions + 3 * (begin - chunk.begin),
+                    normals ? normals + 3 * (begin - chunk.begin) : nullptr,
+                    p.order.data() + begin,
+                    end - begin,
+                    frame.positions.data() + p.first,
+                    normals_ ? frame.normals.data() + p.first : nullptr};
+    skin_kernel(group.influences, normals_, span);
+  }
 }
 
 void FastSkinner::wait() {

@@ -64,6 +64,8 @@ class FastSkinner {
     std::vector<std::vector<std::pair<int, float>>> targets;
   };
   std::vector<FrameInput> inputs_;
+  // Skins one chunk of one frame.
+  void skin_chunk(const Chunk& chunk, const FrameInput& input, FrameVertices& frame) const;
 };
 
 }  // namespace skinbake
