@@ -115,6 +115,7 @@ void BM_EncodePng(benchmark::State& state) {
   state.counters["bytes"] = static_cast<double>(written.bytes);
 }
 
+// range(0): encoding threads (0: render_sequence's default).
 void BM_Sequence(benchmark::State& state, const std::string& asset) {
   const Scene* scene = scene_or_skip(asset, state);
   if (!scene) return;
@@ -123,6 +124,7 @@ void BM_Sequence(benchmark::State& state, const std::string& asset) {
   options.frames = "0-29";
   options.settings.width = options.settings.height = 1024;
   options.settings.msaa = 4;
+  options.encode_threads = static_cast<int>(state.range(0));
   Diagnostics diagnostics;
   // steady_fps: from the first frame written to the last, without the set-up (context, shader
   // compilation, camera pass, loading the image codec), as the Draw benchmarks count.
@@ -146,6 +148,11 @@ BENCHMARK_CAPTURE(BM_Draw, CesiumMan_no_encoding, kCesiumMan, kNoEncoding)
     ->Iterations(3)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Sequence, CesiumMan, kCesiumMan)
+    ->ArgName("encode_threads")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();
@@ -174,6 +181,8 @@ BENCHMARK_CAPTURE(BM_Draw, BrainStem_exr, kBrainStem, static_cast<int>(ImageForm
     ->Iterations(2)
     ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Sequence, BrainStem, kBrainStem)
+    ->ArgName("encode_threads")
+    ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();

@@ -82,17 +82,26 @@ struct SrgbTables {
     for (int i = 0; i <= kBuckets; ++i)
       bucket[i] = static_cast<std::uint8_t>(code(static_cast<float>(i) / kBuckets));
   }
+
+  // Inlined in write_image's loop: a call per sample (and the static's guard) cost as much.
+  std::uint8_t encode(float linear) const {
+    if (!(linear > 0.0f)) return 0;  // NaN too
+    if (linear >= 1.0f) return 255;
+    int v = bucket[static_cast<int>(linear * kBuckets)];
+    v += linear >= thresholds[v + 1];  // at most one step, taken without a branch
+    return static_cast<std::uint8_t>(v);
+  }
 };
+
+const SrgbTables& srgb_tables() {
+  static const SrgbTables tables;
+  return tables;
+}
 
 }  // namespace
 
 std::uint8_t linear_to_srgb8(float linear) {
-  static const SrgbTables tables;
-  if (!(linear > 0.0f)) return 0;  // NaN too
-  if (linear >= 1.0f) return 255;
-  int v = tables.bucket[static_cast<int>(linear * SrgbTables::kBuckets)];
-  while (linear >= tables.thresholds[v + 1]) ++v;
-  return static_cast<std::uint8_t>(v);
+  return srgb_tables().encode(linear);
 }
 
 float srgb_to_linear(float s) {
@@ -181,16 +190,18 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
   } else {
     input.channels = format == ImageFormat::kJpeg ? 3 : 4;  // JPEG has no alpha
     bytes.resize(pixels * input.channels);
+    const SrgbTables& srgb = srgb_tables();
     for (size_t p = 0; p < pixels; ++p) {
       // Straight alpha, undone in linear light before the sRGB encoding (JPEG keeps the colour
       // composited over black).
       const float alpha = image.rgba[p * 4 + 3];
       const float unassociate = input.channels == 4 && alpha > 0.0f && alpha < 1.0f ? 1 / alpha : 1;
       for (int c = 0; c < 3; ++c)
-        bytes[p * input.channels + c] = linear_to_srgb8(image.rgba[p * 4 + c] * unassociate);
-      if (input.channels == 4)
-        bytes[p * 4 + 3] = static_cast<std::uint8_t>(
-            std::lround(std::clamp(image.rgba[p * 4 + 3], 0.0f, 1.0f) * 255.0f));
+        bytes[p * input.channels + c] = srgb.encode(image.rgba[p * 4 + c] * unassociate);
+      if (input.channels == 4)  // alpha is linear: rounded to the nearest of 256 levels
+        bytes[p * 4 + 3] = !(alpha > 0.0f) ? 0
+                           : alpha >= 1.0f ? 255
+                                           : static_cast<std::uint8_t>(alpha * 255.0f + 0.5f);
     }
     input.bytes = bytes.data();
   }

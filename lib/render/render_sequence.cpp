@@ -197,7 +197,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     else
       todo.push_back(frame);
   }
-  const int threads = std::max(1u, std::min(4u, std::thread::hardware_concurrency()));
+  const int threads =
+      options.encode_threads > 0
+          ? options.encode_threads
+          : static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
   ImageWriterPool writers(threads, 2 * threads, options.png_compression);
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {

@@ -27,7 +27,8 @@ struct RenderSequenceOptions {
   double fov = 40.0;                   // vertical, degrees
   bool depth = false;                  // EXR: add a Z channel
   int png_compression = kDefaultPngCompression;  // zlib level 0-9
-  bool resume = false;  // skip frames whose files exist (complete: they are renamed into place)
+  int encode_threads = 0;  // writer threads; 0: one per core, at most 4 (README "Performance")
+  bool resume = false;     // skip frames whose files exist (complete: they are renamed into place)
   GlOptions gl;
   bool rest_pose = false;  // one frame (0) of the rest pose instead of the clip's frames
   std::function<void(Image&)> overlay;  // applied to every image before it is written
