@@ -2,6 +2,8 @@
 // NPY are little-endian, MDD is big-endian.
 #pragma once
 
+#include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -28,6 +30,24 @@ inline void put_f32(std::string& out, float v, bool big_endian) {
   std::uint32_t bits;
   std::memcpy(&bits, &v, 4);
   put_u32(out, bits, big_endian);
+}
+
+// Appends `count` floats at once: a frame is 100 k floats and more, and appending them one by
+// one cost more than skinning them.
+inline void put_f32s(std::string& out, const float* values, std::size_t count, bool big_endian) {
+  const std::size_t at = out.size();
+  out.resize(at + 4 * count);
+  char* to = out.data() + at;
+  if (big_endian == (std::endian::native == std::endian::big)) {
+    std::memcpy(to, values, 4 * count);
+    return;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, values + i, 4);
+    bits = __builtin_bswap32(bits);
+    std::memcpy(to + 4 * i, &bits, 4);
+  }
 }
 
 }  // namespace skinbake

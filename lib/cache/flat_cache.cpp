@@ -1,5 +1,6 @@
 #include "cache/flat_cache.h"
 
+#include <bit>
 #include <stdexcept>
 
 #include "cache/atomic_file.h"
@@ -17,10 +18,15 @@ class FlatCacheWriter : public CacheWriter {
   }
   void write_frame(int, double, std::span<const glm::vec3> points,
                    std::span<const glm::vec3>) override {
-    buffer_.clear();
-    for (const glm::vec3& p : points)
-      for (int c = 0; c < 3; ++c) put_f32(buffer_, p[c], big_endian_);
-    file_.write(buffer_);
+    static_assert(sizeof(glm::vec3) == 3 * sizeof(float), "glm::vec3 is three packed floats");
+    const auto* floats = reinterpret_cast<const float*>(points.data());
+    if (big_endian_ == (std::endian::native == std::endian::big)) {
+      file_.write(floats, 4 * 3 * points.size());  // already in the file's byte order
+    } else {
+      buffer_.clear();
+      put_f32s(buffer_, floats, 3 * points.size(), big_endian_);
+      file_.write(buffer_);
+    }
     ++written_;
   }
   void finish() override {
