@@ -31,16 +31,16 @@ RunFunction add_bake_command(CLI::App& app) {
   cmd->add_option("asset", options->asset, "Asset to bake (.gltf, .glb, .dae, .fbx, ...)")
       ->required();
   cmd->add_option("output", options->output,
-                  "Cache file (.pc2, .mdd, .npy, or .obj for an OBJ sequence)")
+                  "Cache file (.pc2, .mdd, .npy, .obj for an OBJ sequence, .usda)")
       ->required();
   cmd->add_option("--format", options->format,
-                  "pc2, mdd, npy or obj (default: from the output's extension)");
+                  "pc2, mdd, npy, obj or usda (default: from the output's extension)");
   add_frame_options(*cmd, options->frames);
   cmd->add_option("--space", options->space,
                   "world (Y up, metres) or rest (each mesh's object space)")
       ->capture_default_str();
   cmd->add_flag("--normals", options->normals,
-                "Also write skinned normals (NPY: a second array; OBJ: vn)");
+                "Also write skinned normals (NPY: a second array; OBJ: vn; USD: normals)");
   cmd->add_flag("--include-rigid", options->include_rigid,
                 "Append rigid (unskinned) meshes after the skinned ones");
   cmd->add_option("--skinner", options->skinner,

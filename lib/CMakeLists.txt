@@ -74,6 +74,7 @@ add_library(skinbake_lib STATIC
   cache/mdd_writer.cpp
   cache/npy_writer.cpp
   cache/obj_writer.cpp
+  cache/usda_writer.cpp
 )
 set_target_properties(skinbake_lib PROPERTIES OUTPUT_NAME skinbake)
 target_include_directories(skinbake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})

@@ -16,7 +16,20 @@ PACKAGES=(
   glslang-tools
   help2man dpkg-dev file
   clang libclang-rt-14-dev
+  python3-venv
 )
+
+# Test-only Python packages, in a venv of their own: usd-core (OpenUSD's Python bindings; Debian 12
+# packages no OpenUSD) reads back the USD caches that tests/e2e/cli_usd_test.cpp bakes.
+VENV=${SKINBAKE_TEST_VENV:-/opt/skinbake/test-venv}
+USD_CORE=usd-core==26.11
+install_test_venv() {
+  if "$VENV/bin/python" -c "import pxr.Usd" 2>/dev/null; then return; fi
+  echo "setup: installing $USD_CORE into $VENV"
+  mkdir -p "$(dirname "$VENV")"
+  /usr/bin/python3 -m venv "$VENV"
+  "$VENV/bin/pip" install -q --disable-pip-version-check "$USD_CORE"
+}
 
 missing=()
 for p in "${PACKAGES[@]}"; do
@@ -27,6 +40,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages already installed"
+  install_test_venv
   exit 0
 fi
 
@@ -38,4 +52,5 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+install_test_venv
 echo "setup: done"

@@ -1,6 +1,8 @@
 # Unit tests (tests/unit mirrors lib/) and end-to-end tests that drive the real binary (tests/e2e).
 include(GoogleTest)
 
+set(SKINBAKE_TEST_VENV "/opt/skinbake/test-venv" CACHE PATH
+    "Python venv with usd-core, for reading USD caches back (scripts/setup.sh makes it)")
 set(SKINBAKE_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
     "Third-party test assets (tests that need them skip when the folder is absent)")
 
@@ -13,7 +15,8 @@ target_compile_definitions(skinbake_test_support PUBLIC
   SKINBAKE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SKINBAKE_BINARY="$<TARGET_FILE:skinbake>"
   SKINBAKE_MAKE_TUBE="$<TARGET_FILE:make_tube>"
-  SKINBAKE_PEAK_RSS="$<TARGET_FILE:peak_rss>")
+  SKINBAKE_PEAK_RSS="$<TARGET_FILE:peak_rss>"
+  SKINBAKE_TEST_VENV="${SKINBAKE_TEST_VENV}")
 target_link_libraries(skinbake_test_support PUBLIC skinbake_lib skinbake_authoring skinbake_tinygltf GTest::gtest GTest::gtest_main
                       PkgConfig::OpenImageIO)
 
@@ -51,7 +54,7 @@ add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp)
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp)
 target_link_libraries(e2e_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 add_dependencies(e2e_tests skinbake make_tube)
 gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)

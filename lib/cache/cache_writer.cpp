@@ -14,7 +14,8 @@ CacheFormat parse_cache_format(const std::string& name) {
   if (name == "mdd") return CacheFormat::kMdd;
   if (name == "npy") return CacheFormat::kNpy;
   if (name == "obj") return CacheFormat::kObj;
-  throw InputError(fmt::format("--format must be pc2, mdd, npy or obj, not '{}'", name));
+  if (name == "usda") return CacheFormat::kUsda;
+  throw InputError(fmt::format("--format must be pc2, mdd, npy, obj or usda, not '{}'", name));
 }
 
 CacheFormat cache_format_of(const std::filesystem::path& path) {
@@ -23,11 +24,12 @@ CacheFormat cache_format_of(const std::filesystem::path& path) {
                  [](unsigned char c) { return std::tolower(c); });
   if (ext.size() > 1) {
     const std::string name = ext.substr(1);
-    if (name == "pc2" || name == "mdd" || name == "npy" || name == "obj")
+    if (name == "pc2" || name == "mdd" || name == "npy" || name == "obj" || name == "usda")
       return parse_cache_format(name);
   }
   throw InputError(fmt::format(
-      "{}: cannot tell the cache format from the extension; use .pc2, .mdd, .npy or .obj, "
+      "{}: cannot tell the cache format from the extension; use .pc2, .mdd, .npy, .obj or "
+      ".usda, "
       "or --format",
       path.string()));
 }
@@ -42,6 +44,8 @@ const char* cache_format_name(CacheFormat format) {
       return "npy";
     case CacheFormat::kObj:
       return "obj";
+    case CacheFormat::kUsda:
+      return "usda";
   }
   return "?";
 }
@@ -58,6 +62,8 @@ std::unique_ptr<CacheWriter> open_cache_writer(CacheFormat format,
       return open_npy_writer(path, layout);
     case CacheFormat::kObj:
       return open_obj_writer(path, layout);
+    case CacheFormat::kUsda:
+      return open_usda_writer(path, layout);
   }
   throw std::logic_error("unknown cache format");
 }

@@ -1,5 +1,6 @@
-// Vertex-cache writers: PC2, MDD, NPY and OBJ sequences (byte layouts in SPEC.md). A writer gets
-// every frame's vertices in cache order, one frame at a time, and holds no more than one frame.
+// Vertex-cache writers: PC2, MDD, NPY, OBJ sequences (byte layouts in SPEC.md) and USD text. A
+// writer gets every frame's vertices in cache order, one frame at a time, and holds no more than
+// one frame.
 #pragma once
 
 #include <cstdint>
@@ -13,11 +14,12 @@
 
 namespace skinbake {
 
-enum class CacheFormat { kPc2, kMdd, kNpy, kObj };
+enum class CacheFormat { kPc2, kMdd, kNpy, kObj, kUsda };
 
-// "pc2", "mdd", "npy" or "obj"; throws InputError otherwise.
+// "pc2", "mdd", "npy", "obj" or "usda"; throws InputError otherwise.
 CacheFormat parse_cache_format(const std::string& name);
-// The format implied by the extension of `path` (.pc2, .mdd, .npy, .obj); throws InputError.
+// The format implied by the extension of `path` (.pc2, .mdd, .npy, .obj, .usda); throws
+// InputError.
 CacheFormat cache_format_of(const std::filesystem::path& path);
 const char* cache_format_name(CacheFormat format);
 
@@ -26,7 +28,7 @@ struct CacheLayout {
   struct MeshPart {
     std::string name;
     size_t first_vertex = 0, vertices = 0;
-    std::vector<std::uint32_t> indices;  // triangles, mesh-local (OBJ only)
+    std::vector<std::uint32_t> indices;  // triangles, mesh-local (OBJ, USD)
     std::vector<glm::vec2> uvs;          // empty or one per vertex (OBJ only)
   };
   std::vector<MeshPart> meshes;
@@ -34,7 +36,7 @@ struct CacheLayout {
   int first_frame = 0;
   int frame_count = 0;
   double fps = 30.0;
-  bool normals = false;  // NPY: a second array; OBJ: vn lines
+  bool normals = false;  // NPY: a second array; OBJ: vn lines; USD: normals samples
 };
 
 class CacheWriter {

@@ -81,7 +81,7 @@ TEST(CliReliability, FullDiskFailsEveryWriterWithExitFourAndNoBrokenFile) {
         "--animate", "--quiet"},
        dir / "weights"},
   };
-  for (const char* format : {"pc2", "mdd", "npy", "obj"})
+  for (const char* format : {"pc2", "mdd", "npy", "obj", "usda"})
     cases.push_back(
         {format,
          {"bake", kTube, (dir / fmt::format("bake_{0}/tube.{0}", format)).string(), "--quiet"},
