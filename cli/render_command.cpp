@@ -40,8 +40,10 @@ RunFunction add_render_command(CLI::App& app) {
     if (o->weights_pass) {
       if (o->joint.empty()) throw InputError("--weights-pass needs --joint INDEX|NAME");
       const WeightMode mode = parse_weight_mode(o->mode);
-      options.second_pass_colors =
-          weight_colors(scene, o->skin, find_joint(scene, o->skin, o->joint), mode).per_mesh;
+      WeightColors colors =
+          weight_colors(scene, o->skin, find_joint(scene, o->skin, o->joint), mode);
+      options.second_pass_colors = std::move(colors.per_mesh);
+      options.second_pass_map_weight = std::move(colors.map_weight);
       options.command_options["weights_pass"] = {
           {"joint", o->joint}, {"skin", o->skin}, {"mode", o->mode}};
     }

@@ -46,6 +46,7 @@ RunFunction add_weights_command(CLI::App& app) {
     const int joint = find_joint(scene, o->skin, o->joint);
     const auto colors = std::make_shared<WeightColors>(weight_colors(scene, o->skin, joint, mode));
     options.settings.vertex_colors = colors->per_mesh;
+    options.settings.map_weight = colors->map_weight;
     options.rest_pose = !o->animate;
     if (o->legend)
       options.overlay = [colors, mode](Image& image) { draw_weight_legend(image, mode, *colors); };

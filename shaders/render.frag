@@ -13,6 +13,7 @@ uniform vec4 u_base_color_factor;
 uniform sampler2D u_base_color_texture;
 uniform bool u_has_texture;
 uniform int u_shading;
+uniform bool u_map_weight;  // v_color.r is a weight: Turbo per fragment (weights pass)
 
 layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_depth;
@@ -21,8 +22,29 @@ const vec3 kKeyDirection = vec3(-0.35, 0.55, 0.76);   // towards the light, view
 const vec3 kFillDirection = vec3(0.7, 0.1, 0.7);
 const float kKey = 0.85, kFill = 0.3, kAmbient = 0.18, kSpecular = 0.15, kShininess = 32.0;
 
+// Turbo (Mikhailov, Google 2019), the polynomial fit weight_colors.cpp uses on the CPU: t -> sRGB.
+vec3 turbo_srgb(float t) {
+  t = clamp(t, 0.0, 1.0);
+  const vec4 kRed4 = vec4(0.13572138, 4.61539260, -42.66032258, 132.13108234);
+  const vec4 kGreen4 = vec4(0.09140261, 2.19418839, 4.84296658, -14.18503333);
+  const vec4 kBlue4 = vec4(0.10667330, 12.64194608, -60.58204836, 110.36276771);
+  const vec2 kRed2 = vec2(-152.94239396, 59.28637943);
+  const vec2 kGreen2 = vec2(4.27729857, 2.82956604);
+  const vec2 kBlue2 = vec2(-89.90310912, 27.34824973);
+  vec4 v4 = vec4(1.0, t, t * t, t * t * t);
+  vec2 v2 = v4.zw * v4.z;
+  return clamp(vec3(dot(v4, kRed4) + dot(v2, kRed2), dot(v4, kGreen4) + dot(v2, kGreen2),
+                    dot(v4, kBlue4) + dot(v2, kBlue2)),
+               0.0, 1.0);
+}
+
+vec3 srgb_to_linear(vec3 s) {
+  return mix(s / 12.92, pow((s + 0.055) / 1.055, vec3(2.4)), greaterThan(s, vec3(0.04045)));
+}
+
 void main() {
-  vec4 base = u_base_color_factor * v_color;
+  vec4 base = u_map_weight ? vec4(srgb_to_linear(turbo_srgb(v_color.r)), 1.0)
+                           : u_base_color_factor * v_color;
   if (u_has_texture) base *= texture(u_base_color_texture, v_uv);
   vec3 n = length(v_view_normal) > 0.0 ? normalize(v_view_normal) : vec3(0.0, 0.0, 1.0);
   if (!gl_FrontFacing) n = -n;

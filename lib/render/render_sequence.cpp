@@ -111,6 +111,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   if (!options.second_pass_colors.empty()) {
     RenderSettings second_settings = settings;
     second_settings.vertex_colors = options.second_pass_colors;
+    second_settings.map_weight = options.second_pass_map_weight;
     second = std::make_unique<Renderer>(scene, second_settings, diagnostics);
   }
 

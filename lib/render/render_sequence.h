@@ -35,6 +35,7 @@ struct RenderSequenceOptions {
   // A second pass (render --weights-pass): when set, every frame is also drawn with these
   // per-vertex colours (RenderSettings::vertex_colors) and written with `second_pattern`.
   std::vector<std::vector<glm::vec4>> second_pass_colors;
+  std::vector<bool> second_pass_map_weight;  // RenderSettings::map_weight of the second pass
   std::string second_pattern = "weights_%04d";
   std::function<void(Image&)> second_overlay;
   nlohmann::json command_options;  // recorded verbatim in the manifest

@@ -97,6 +97,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
         throw std::logic_error("vertex colour override of the wrong size");
       draw.colors = upload(GL_ARRAY_BUFFER, colors.data(), colors.size() * 16);
       draw.factor = glm::vec4(1.0f);
+      draw.map_weight = m < settings.map_weight.size() && settings.map_weight[m];
     } else if (!mesh.colors.empty()) {
       draw.colors = upload(GL_ARRAY_BUFFER, mesh.colors.data(), mesh.colors.size() * 16);
     }
@@ -193,6 +194,7 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
   glUniform1i(glGetUniformLocation(program_.id(), "u_base_color_texture"), 0);
   const GLint factor_location = glGetUniformLocation(program_.id(), "u_base_color_factor");
   const GLint has_texture_location = glGetUniformLocation(program_.id(), "u_has_texture");
+  const GLint map_weight_location = glGetUniformLocation(program_.id(), "u_map_weight");
   glBindVertexArray(vao_.id());
   for (const MeshDraw& draw : draws_) {
     if (draw.triangles == 0) continue;
@@ -221,6 +223,7 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
     }
     glUniform4fv(factor_location, 1, glm::value_ptr(draw.factor));
     glUniform1i(has_texture_location, draw.texture >= 0);
+    glUniform1i(map_weight_location, draw.map_weight);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, draw.texture >= 0 ? textures_.at(draw.texture).id() : 0);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, draw.indices.id());

@@ -27,6 +27,10 @@ struct RenderSettings {
   // When set (one list per scene mesh, one linear colour per vertex), these colours replace the
   // materials: no texture, base colour factor 1 (the weight-visualisation pass).
   std::vector<std::vector<glm::vec4>> vertex_colors;
+  // Per mesh, with vertex_colors: true where the colours' red channel is a weight in [0, 1] to be
+  // interpolated across each triangle and mapped through Turbo per fragment. Interpolating the
+  // colours instead shows hues that are on no point of the scale (Turbo is not monotonic in RGB).
+  std::vector<bool> map_weight;
 };
 
 class Renderer {
@@ -61,6 +65,7 @@ class Renderer {
     gl::Buffer indices, uvs, colors;
     int texture = -1;  // index into textures_, -1 none
     glm::vec4 factor{1.0f};
+    bool map_weight = false;  // RenderSettings::map_weight
   };
   const Scene& scene_;
   RenderSettings settings_;

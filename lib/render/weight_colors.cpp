@@ -76,6 +76,7 @@ WeightColors weight_colors(const Scene& scene, int skin, int joint, WeightMode m
   std::map<int, int> dominant_count;  // joint -> vertices it dominates
   for (const Mesh& mesh : scene.meshes) {
     std::vector<glm::vec4>& colors = out.per_mesh.emplace_back(mesh.positions.size(), grey);
+    out.map_weight.push_back(mesh.skin == skin && mode == WeightMode::kJoint);
     if (mesh.skin != skin) continue;
     const NormalizedWeights normalized = normalize_weights(mesh);
     for (size_t v = 0; v < mesh.positions.size(); ++v) {
@@ -86,7 +87,7 @@ WeightColors weight_colors(const Scene& scene, int skin, int joint, WeightMode m
           float total = 0.0f;
           for (int i = 0; i < kMaxInfluences; ++i)
             if (j[i] == joint) total += w[i];
-          colors[v] = glm::vec4(srgb_to_linear(turbo_srgb(total)), 1.0f);
+          colors[v] = glm::vec4(total, total, total, 1.0f);  // mapped per fragment
           break;
         }
         case WeightMode::kDominant: {

@@ -31,6 +31,9 @@ int find_joint(const Scene& scene, int skin, const std::string& index_or_name);
 
 struct WeightColors {
   std::vector<std::vector<glm::vec4>> per_mesh;  // linear RGBA per vertex, one list per scene mesh
+  // Per scene mesh (joint mode, meshes on the skin): its list holds the weight itself in every
+  // channel, for the renderer to map per fragment (RenderSettings::map_weight).
+  std::vector<bool> map_weight;
   nlohmann::json legend;  // what each colour means (written beside the images)
 };
 

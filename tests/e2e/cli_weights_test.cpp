@@ -112,6 +112,61 @@ TEST(CliWeights, JointModeShowsTheTotalWeightThroughTheColourMap) {
   EXPECT_EQ(legend["joint"]["name"], "child");
 }
 
+// A strip from x = -2 to 2 facing the camera: joint 0 weighs 0.25 on its left edge (the rest on
+// joint 1) and 1.0 on its right edge, so its weight is 0.25 + 0.75 (x + 2) / 4 everywhere.
+std::string write_strip(const std::filesystem::path& path) {
+  authoring::GltfBuilder b;
+  const int root = b.add_node("root");
+  const int child = b.add_node("child", root);
+  tinygltf::Skin skin;
+  skin.joints = {root, child};
+  b.model.skins.push_back(skin);
+  const std::vector<glm::vec3> positions = {
+      {-2, -0.5f, 0}, {2, -0.5f, 0}, {2, 0.5f, 0}, {-2, 0.5f, 0}};
+  const std::vector<glm::u8vec4> joints(4, glm::u8vec4(0, 1, 0, 0));
+  const std::vector<glm::vec4> weights = {
+      {0.25f, 0.75f, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}, {0.25f, 0.75f, 0, 0}};
+  tinygltf::Primitive prim;
+  prim.attributes["POSITION"] = b.add_vec3(positions, true);
+  prim.attributes["JOINTS_0"] = b.add_joints_u8(joints);
+  prim.attributes["WEIGHTS_0"] = b.add_vec4(weights);
+  prim.indices = b.add_indices({0, 1, 2, 0, 2, 3});
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(prim);
+  b.model.meshes.push_back(mesh);
+  const int node = b.add_node("strip");
+  b.model.nodes[node].mesh = 0;
+  b.model.nodes[node].skin = 0;
+  b.write(path.string());
+  return path.string();
+}
+
+TEST(CliWeights, TheWeightIsInterpolatedAndMappedPerFragment) {
+  // Turbo is not monotonic in RGB: interpolating the corner colours (cyan to dark red) would show
+  // grey-blue in the middle, which means nothing on the scale; the weight is interpolated instead.
+  test::TempDir dir;
+  const std::string strip = write_strip(dir / "strip.gltf");
+  for (const std::vector<std::string>& command :
+       {std::vector<std::string>{"weights", strip, (dir / "weights").string(), "--joint", "0"},
+        std::vector<std::string>{"render", strip, (dir / "pass").string(), "--frames", "0",
+                                 "--weights-pass", "--joint", "0"}}) {
+    std::vector<std::string> argv = command;
+    for (const char* a :
+         {"--size", "512x512", "--camera", "front", "--shading", "unlit", "--msaa", "1", "--quiet"})
+      argv.push_back(a);
+    const auto r = run_skinbake(argv);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const auto& [folder, file] :
+       {std::pair<std::string, std::string>{"weights", "weights_0000.png"},
+        {"pass", "weights_0000.png"}})
+    for (const float along : {0.25f, 0.5f, 0.75f}) {
+      const float weight = 0.25f + 0.75f * along;
+      expect_colour(colour_at(dir / folder, file, {-2.0 + 4.0 * along, 0.0, 0.0}),
+                    turbo_srgb(weight), fmt::format("{}: {} along the strip", folder, along));
+    }
+}
+
 TEST(CliWeights, DominantAndSumModes) {
   test::TempDir dir;
   const std::string rig = write_rig(dir / "rig.gltf");
