@@ -1,5 +1,7 @@
 #include <memory>
 
+#include <fmt/format.h>
+
 #include "cache/atomic_file.h"
 #include "commands.h"
 #include "core/error.h"
@@ -13,7 +15,7 @@ RunFunction add_weights_command(CLI::App& app) {
   struct Options {
     RenderCliOptions render;
     std::string joint, mode = "joint";
-    int skin = 0;
+    int skin = 0, contours = 0;
     bool animate = false, legend = false;
     CheckOptions check;
   };
@@ -35,18 +37,24 @@ RunFunction add_weights_command(CLI::App& app) {
   cmd->add_flag("--animate", o->animate,
                 "Render every frame of the clip (default: one image of the rest pose)");
   cmd->add_flag("--legend", o->legend, "Draw the colour bar (or swatches) into the image corner");
+  cmd->add_option("--contours", o->contours,
+                  "Joint mode: dark iso-lines every 1/K of the weight (0: none)")
+      ->capture_default_str();
   add_check_options(*cmd, o->check);
 
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     RenderSequenceOptions options = to_sequence_options(o->render);
     const WeightMode mode = parse_weight_mode(o->mode);
+    if (o->contours < 0 || o->contours > 100)
+      throw InputError(fmt::format("--contours must be 0 to 100, not {}", o->contours));
     Diagnostics diagnostics;
     const Scene scene = load_scene(o->render.asset, diagnostics);
     const int joint = find_joint(scene, o->skin, o->joint);
     const auto colors = std::make_shared<WeightColors>(weight_colors(scene, o->skin, joint, mode));
     options.settings.vertex_colors = colors->per_mesh;
     options.settings.map_weight = colors->map_weight;
+    options.settings.contours = o->contours;
     options.rest_pose = !o->animate;
     if (o->legend)
       options.overlay = [colors, mode](Image& image) { draw_weight_legend(image, mode, *colors); };
@@ -55,6 +63,7 @@ RunFunction add_weights_command(CLI::App& app) {
     options.command_options["mode"] = o->mode;
     options.command_options["animate"] = o->animate;
     options.command_options["legend"] = o->legend;
+    options.command_options["contours"] = o->contours;
     return run_checked(o->check, o->render.output, "", [&](const std::string& output) {
       options.output_dir = output;
       RenderCliOptions cli = o->render;

@@ -14,6 +14,7 @@ uniform sampler2D u_base_color_texture;
 uniform bool u_has_texture;
 uniform int u_shading;
 uniform bool u_map_weight;  // v_color.r is a weight: Turbo per fragment (weights pass)
+uniform int u_contours;     // with u_map_weight: iso-lines every 1 / u_contours (0: none)
 
 layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_depth;
@@ -46,6 +47,13 @@ void main() {
   vec4 base = u_map_weight ? vec4(srgb_to_linear(turbo_srgb(v_color.r)), 1.0)
                            : u_base_color_factor * v_color;
   if (u_has_texture) base *= texture(u_base_color_texture, v_uv);
+  if (u_map_weight && u_contours > 0) {
+    // Distance to the nearest multiple of 1 / K, in pixels of the weight's screen gradient.
+    float k = v_color.r * float(u_contours);
+    float pixels = abs(fract(k + 0.5) - 0.5) / max(fwidth(k), 1e-6);
+    // 3 % of the colour (about a fifth once sRGB-encoded) within a pixel, then a 1-pixel fade.
+    base.rgb *= mix(0.03, 1.0, clamp(pixels - 1.0, 0.0, 1.0));
+  }
   vec3 n = length(v_view_normal) > 0.0 ? normalize(v_view_normal) : vec3(0.0, 0.0, 1.0);
   if (!gl_FrontFacing) n = -n;
   out_depth = v_depth;

@@ -195,6 +195,7 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
   const GLint factor_location = glGetUniformLocation(program_.id(), "u_base_color_factor");
   const GLint has_texture_location = glGetUniformLocation(program_.id(), "u_has_texture");
   const GLint map_weight_location = glGetUniformLocation(program_.id(), "u_map_weight");
+  glUniform1i(glGetUniformLocation(program_.id(), "u_contours"), settings_.contours);
   glBindVertexArray(vao_.id());
   for (const MeshDraw& draw : draws_) {
     if (draw.triangles == 0) continue;

@@ -31,6 +31,8 @@ struct RenderSettings {
   // interpolated across each triangle and mapped through Turbo per fragment. Interpolating the
   // colours instead shows hues that are on no point of the scale (Turbo is not monotonic in RGB).
   std::vector<bool> map_weight;
+  // With map_weight: iso-lines every 1 / contours of the weight, 2-4 pixels wide (0: none).
+  int contours = 0;
 };
 
 class Renderer {

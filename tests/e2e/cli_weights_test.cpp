@@ -167,6 +167,27 @@ TEST(CliWeights, TheWeightIsInterpolatedAndMappedPerFragment) {
     }
 }
 
+TEST(CliWeights, ContoursDrawIsoLinesAtMultiplesOfOneOverK) {
+  test::TempDir dir;
+  const std::string strip = write_strip(dir / "strip.gltf");
+  const auto r = run_skinbake({"weights", strip, dir.path().string(), "--joint", "0", "--contours",
+                               "4", "--size", "512x512", "--camera", "front", "--shading", "unlit",
+                               "--msaa", "1", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Weight 0.5 and 0.75 are crossed at x = -2/3 and 2/3: dark there, Turbo half-way between.
+  for (const double x : {-2.0 / 3, 2.0 / 3}) {
+    const glm::vec3 line = colour_at(dir.path(), "weights_0000.png", {x, 0.0, 0.0});
+    const glm::vec3 turbo = turbo_srgb(x < 0 ? 0.5f : 0.75f);
+    EXPECT_LT(line.r + line.g + line.b, 0.3f * (turbo.r + turbo.g + turbo.b)) << "x = " << x;
+  }
+  expect_colour(colour_at(dir.path(), "weights_0000.png", {0.0, 0.0, 0.0}), turbo_srgb(0.625f),
+                "between the lines");
+  EXPECT_EQ(
+      run_skinbake({"weights", strip, dir.path().string(), "--joint", "0", "--contours", "-1"})
+          .exit_code,
+      2);
+}
+
 TEST(CliWeights, DominantAndSumModes) {
   test::TempDir dir;
   const std::string rig = write_rig(dir / "rig.gltf");
