@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that building, testing and benchmarking skinbake needs.
-# Idempotent: when everything is already installed it only runs dpkg-query and returns in seconds.
+# Installs every Debian 12 package that building, testing and benchmarking skinbake needs, and
+# with --test-venv the test-only Python venv too (scripts/test.sh asks for it; building and the
+# example do not need PyPI). Idempotent: when everything is already installed it only checks.
 set -euo pipefail
 
 PACKAGES=(
@@ -24,6 +25,7 @@ PACKAGES=(
 VENV=${SKINBAKE_TEST_VENV:-/opt/skinbake/test-venv}
 USD_CORE=usd-core==26.11
 install_test_venv() {
+  [ "${1:-}" = --test-venv ] || return 0
   if "$VENV/bin/python" -c "import pxr.Usd" 2>/dev/null; then return; fi
   echo "setup: installing $USD_CORE into $VENV"
   mkdir -p "$(dirname "$VENV")"
@@ -40,7 +42,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages already installed"
-  install_test_venv
+  install_test_venv "$@"
   exit 0
 fi
 
@@ -52,5 +54,5 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-install_test_venv
+install_test_venv "$@"
 echo "setup: done"
