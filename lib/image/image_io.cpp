@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -128,20 +129,27 @@ std::vector<std::filesystem::path> codec_candidates() {
   return paths;
 }
 
-const ImageCodec& load_codec() {
+// The module and its table. DynamicLibrary never dlclose()s, so the module stays mapped after
+// this is destroyed at exit.
+struct LoadedCodec {
+  std::unique_ptr<DynamicLibrary> library;
+  const ImageCodec* table = nullptr;
+};
+
+LoadedCodec load_codec() {
   const auto candidates = codec_candidates();
   std::string why = "not found";
   for (const auto& path : candidates) {
     std::error_code ec;
     if (candidates.size() > 1 && !std::filesystem::exists(path, ec)) continue;
     try {
-      // Never unloaded (core/dynamic_library.h), so never freed.
-      const auto* library = new DynamicLibrary(path.string(), nullptr);
-      const ImageCodec* codec = library->symbol<const ImageCodec* (*)()>(kImageCodecSymbol)();
-      if (codec->abi != kImageCodecAbi)
+      LoadedCodec loaded;
+      loaded.library = std::make_unique<DynamicLibrary>(path.string(), nullptr);
+      loaded.table = loaded.library->symbol<const ImageCodec* (*)()>(kImageCodecSymbol)();
+      if (loaded.table->abi != kImageCodecAbi)
         throw std::runtime_error(fmt::format("{} is from another skinbake build (ABI {}, not {})",
-                                             path.string(), codec->abi, kImageCodecAbi));
-      return *codec;
+                                             path.string(), loaded.table->abi, kImageCodecAbi));
+      return loaded;
     } catch (const std::runtime_error& e) {
       why = e.what();
       break;
@@ -155,8 +163,8 @@ const ImageCodec& load_codec() {
 
 // The codec, loaded at the first image read or write (image_codec.h says why not before).
 const ImageCodec& codec() {
-  static const ImageCodec& loaded = load_codec();
-  return loaded;
+  static const LoadedCodec loaded = load_codec();
+  return *loaded.table;
 }
 
 }  // namespace
