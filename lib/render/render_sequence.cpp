@@ -2,7 +2,6 @@
 
 #include <fstream>
 #include <map>
-#include <numeric>
 #include <regex>
 #include <thread>
 #include <tuple>
@@ -123,9 +122,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     ThreadPool pool;
     std::vector<Pose> poses;
     std::vector<FrameVertices> posed;
-    std::vector<int> meshes(scene.meshes.size());
-    std::iota(meshes.begin(), meshes.end(), 0);
-    FastSkinner fast(scene, meshes, /*normals=*/false, pool);
+    FastSkinner fast(scene, all_meshes(scene), /*normals=*/false, pool);
     for (int frame = range.first; frame <= range.last; ++frame) {
       poses.push_back(pose_at(frame));
       if (frame < range.last && poses.size() < 32) continue;

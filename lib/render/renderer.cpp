@@ -23,12 +23,6 @@ namespace {
 
 enum Attribute : GLuint { kPosition = 0, kNormal, kUv, kColor };
 
-std::vector<int> all_meshes(const Scene& scene) {
-  std::vector<int> meshes;
-  for (size_t m = 0; m < scene.meshes.size(); ++m) meshes.push_back(static_cast<int>(m));
-  return meshes;
-}
-
 gl::Renderbuffer make_renderbuffer(int samples, GLenum format, int width, int height) {
   GLuint id = 0;
   glGenRenderbuffers(1, &id);

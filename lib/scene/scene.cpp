@@ -31,6 +31,12 @@ size_t weights_per_key(const Channel& channel) {
 
 }  // namespace
 
+std::vector<int> all_meshes(const Scene& scene) {
+  std::vector<int> meshes(scene.meshes.size());
+  for (size_t m = 0; m < meshes.size(); ++m) meshes[m] = static_cast<int>(m);
+  return meshes;
+}
+
 void validate_scene(const Scene& scene) {
   const int node_count = static_cast<int>(scene.nodes.size());
   for (int i = 0; i < node_count; ++i) {

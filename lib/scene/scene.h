@@ -180,6 +180,10 @@ glm::mat<4, 4, T, Q> trs_matrix(const glm::vec<3, T, Q>& t, const glm::qua<T, Q>
 // The rest local matrix of a node (its matrix, or T * R * S).
 glm::dmat4 rest_matrix(const LocalTransform& transform);
 
+// Every mesh index of `scene` in order (0 .. meshes.size() - 1): what the renderer and the camera
+// pass hand the skinners.
+std::vector<int> all_meshes(const Scene& scene);
+
 // Throws InputError naming scene.source when the structural invariants above do not hold
 // (node order, index ranges, per-vertex array sizes, key counts).
 void validate_scene(const Scene& scene);

@@ -16,12 +16,6 @@
 namespace skinbake {
 namespace {
 
-std::vector<int> all_meshes(const Scene& scene) {
-  std::vector<int> meshes(scene.meshes.size());
-  for (size_t m = 0; m < meshes.size(); ++m) meshes[m] = static_cast<int>(m);
-  return meshes;
-}
-
 // Largest distance between the fast skinner's frame and the reference's, over the diagonal of the
 // reference's bounding box; normals compared by largest component difference.
 struct Agreement {
