@@ -26,13 +26,35 @@ using test::run_skinbake;
 // C: all on joint 1, in slot 3. D: weights summing to 0.3 (unnormalized) on joint 0.
 const float kCentres[4] = {-3.0f, -1.0f, 1.0f, 3.0f};
 
-std::string write_rig(const std::filesystem::path& path) {
+// Writes a glTF with joints "root" and "child" (its child) and one mesh node `name` skinned to
+// them, with these per-vertex attributes and triangles.
+std::string write_two_joint_mesh(const std::filesystem::path& path, const std::string& name,
+                                 const std::vector<glm::vec3>& positions,
+                                 const std::vector<glm::u8vec4>& joints,
+                                 const std::vector<glm::vec4>& weights,
+                                 const std::vector<std::uint32_t>& indices) {
   authoring::GltfBuilder b;
   const int root = b.add_node("root");
   const int child = b.add_node("child", root);
   tinygltf::Skin skin;
   skin.joints = {root, child};
   b.model.skins.push_back(skin);
+  tinygltf::Primitive prim;
+  prim.attributes["POSITION"] = b.add_vec3(positions, true);
+  prim.attributes["JOINTS_0"] = b.add_joints_u8(joints);
+  prim.attributes["WEIGHTS_0"] = b.add_vec4(weights);
+  prim.indices = b.add_indices(indices);
+  tinygltf::Mesh mesh;
+  mesh.primitives.push_back(prim);
+  b.model.meshes.push_back(mesh);
+  const int node = b.add_node(name);
+  b.model.nodes[node].mesh = 0;
+  b.model.nodes[node].skin = 0;
+  b.write(path.string());
+  return path.string();
+}
+
+std::string write_rig(const std::filesystem::path& path) {
   std::vector<glm::vec3> positions;
   std::vector<glm::u8vec4> joints;
   std::vector<glm::vec4> weights;
@@ -47,19 +69,8 @@ std::string write_rig(const std::filesystem::path& path) {
       weights.push_back(triangle_weights[t]);
     }
   }
-  tinygltf::Primitive prim;
-  prim.attributes["POSITION"] = b.add_vec3(positions, true);
-  prim.attributes["JOINTS_0"] = b.add_joints_u8(joints);
-  prim.attributes["WEIGHTS_0"] = b.add_vec4(weights);
-  prim.indices = b.add_indices({0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
-  tinygltf::Mesh mesh;
-  mesh.primitives.push_back(prim);
-  b.model.meshes.push_back(mesh);
-  const int node = b.add_node("triangles");
-  b.model.nodes[node].mesh = 0;
-  b.model.nodes[node].skin = 0;
-  b.write(path.string());
-  return path.string();
+  return write_two_joint_mesh(path, "triangles", positions, joints, weights,
+                              {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
 }
 
 // The sRGB colour of the image at the projection of world point p (manifest camera, square image).
@@ -115,30 +126,12 @@ TEST(CliWeights, JointModeShowsTheTotalWeightThroughTheColourMap) {
 // A strip from x = -2 to 2 facing the camera: joint 0 weighs 0.25 on its left edge (the rest on
 // joint 1) and 1.0 on its right edge, so its weight is 0.25 + 0.75 (x + 2) / 4 everywhere.
 std::string write_strip(const std::filesystem::path& path) {
-  authoring::GltfBuilder b;
-  const int root = b.add_node("root");
-  const int child = b.add_node("child", root);
-  tinygltf::Skin skin;
-  skin.joints = {root, child};
-  b.model.skins.push_back(skin);
   const std::vector<glm::vec3> positions = {
       {-2, -0.5f, 0}, {2, -0.5f, 0}, {2, 0.5f, 0}, {-2, 0.5f, 0}};
   const std::vector<glm::u8vec4> joints(4, glm::u8vec4(0, 1, 0, 0));
   const std::vector<glm::vec4> weights = {
       {0.25f, 0.75f, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}, {0.25f, 0.75f, 0, 0}};
-  tinygltf::Primitive prim;
-  prim.attributes["POSITION"] = b.add_vec3(positions, true);
-  prim.attributes["JOINTS_0"] = b.add_joints_u8(joints);
-  prim.attributes["WEIGHTS_0"] = b.add_vec4(weights);
-  prim.indices = b.add_indices({0, 1, 2, 0, 2, 3});
-  tinygltf::Mesh mesh;
-  mesh.primitives.push_back(prim);
-  b.model.meshes.push_back(mesh);
-  const int node = b.add_node("strip");
-  b.model.nodes[node].mesh = 0;
-  b.model.nodes[node].skin = 0;
-  b.write(path.string());
-  return path.string();
+  return write_two_joint_mesh(path, "strip", positions, joints, weights, {0, 1, 2, 0, 2, 3});
 }
 
 TEST(CliWeights, TheWeightIsInterpolatedAndMappedPerFragment) {
