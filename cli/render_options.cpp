@@ -90,8 +90,7 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
     throw InputError(fmt::format("--fov {} is outside 1..179 degrees", o.fov));
   options.fov = o.fov;
   options.depth = o.depth;
-  if (o.png_compression < 0 || o.png_compression > 9)
-    throw InputError(fmt::format("--png-compression must be 0 to 9, not {}", o.png_compression));
+  check_png_compression(o.png_compression);  // before the asset is loaded
   options.png_compression = o.png_compression;
   options.resume = o.resume;
   options.gl = GlOptions{parse_gl_backend(o.gl), o.device};

@@ -169,6 +169,11 @@ const ImageCodec& codec() {
 
 }  // namespace
 
+void check_png_compression(int level) {
+  if (level < 0 || level > 9)
+    throw InputError(fmt::format("--png-compression must be 0 to 9, not {}", level));
+}
+
 std::future<void> prefetch_image_codec() {
   return std::async(std::launch::async, [] {
     try {
@@ -181,8 +186,7 @@ std::future<void> prefetch_image_codec() {
 
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
                         bool with_depth, int png_compression) {
-  if (png_compression < 0 || png_compression > 9)
-    throw InputError(fmt::format("--png-compression must be 0 to 9, not {}", png_compression));
+  check_png_compression(png_compression);
   const size_t pixels = static_cast<size_t>(image.width) * image.height;
   EncodeInput input{format, image.width, image.height, 4, nullptr, nullptr, png_compression};
   std::vector<float> floats;

@@ -28,6 +28,8 @@ struct WrittenFile {
 
 // zlib level of PNG frames unless told otherwise: README "Performance" has size against time.
 inline constexpr int kDefaultPngCompression = 2;
+// Throws InputError unless `level` is a zlib level (0-9).
+void check_png_compression(int level);
 
 // Writes `image` to `path` atomically (cache/atomic_file.h: checked writes, fsync, rename).
 // 8-bit formats hold sRGB-encoded colour; EXR holds linear half-float RGBA, plus Z when
