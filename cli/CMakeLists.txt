@@ -7,6 +7,7 @@ add_executable(skinbake
   render_options.cpp
   weights_command.cpp
   diff_command.cpp
+  merge_command.cpp
   frame_options.cpp
   memory_option.cpp
   bash_completion.cpp

@@ -36,6 +36,7 @@ RunFunction add_bake_command(CLI::App& app) {
   cmd->add_option("--format", options->format,
                   "pc2, mdd, npy, obj or usda (default: from the output's extension)");
   add_frame_options(*cmd, options->frames);
+  add_shard_options(*cmd, options->frames);
   cmd->add_option("--space", options->space,
                   "world (Y up, metres) or rest (each mesh's object space)")
       ->capture_default_str();
@@ -71,6 +72,8 @@ RunFunction add_bake_command(CLI::App& app) {
     bake_options.skinner = parse_skinner(options->skinner);
     bake_options.skinning = parse_skinning_method(options->skinning);
     bake_options.gl = GlOptions{parse_gl_backend(options->gl), options->device};
+    bake_options.shard = resolve_shard(options->frames);
+    refuse_sharded_check(options->check, bake_options.shard);
 
     Diagnostics diagnostics;
     const Scene scene = load_scene(options->asset, diagnostics);
@@ -99,7 +102,8 @@ RunFunction add_bake_command(CLI::App& app) {
           report.writing_seconds);
     }
     if (!options->quiet)
-      std::cout << fmt::format("{}: {} frames x {} vertices ({})\n", options->output, report.frames,
+      std::cout << fmt::format("{}: {} frames x {} vertices ({})\n",
+                               bake_output_path(bake_options).string(), report.frames,
                                report.vertices, cache_format_name(bake_options.format));
     return 0;
   };

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "compare/diff.h"
+#include "jobs/shard.h"
 
 namespace skinbake::cli {
 
@@ -32,6 +33,9 @@ RunFunction add_weights_command(CLI::App& app);
 //  [--hardfail T] [--cache-tol REL] [--diff-dir DIR] [--report FILE.json] [--junit FILE.xml]`
 RunFunction add_diff_command(CLI::App& app);
 
+// `skinbake merge OUT PARTS...|FOLDER [--quiet]`: shard outputs into one (jobs/merge.h).
+RunFunction add_merge_command(CLI::App& app);
+
 // The comparison options, shared by `diff` and the commands' --check.
 struct DiffCliOptions {
   DiffOptions options;
@@ -54,5 +58,7 @@ void add_check_options(CLI::App& cmd, CheckOptions& options);
 // diff's exit code. Without --check: produce(output) and 0.
 int run_checked(const CheckOptions& check, const std::string& output, const std::string& name,
                 const std::function<void(const std::string& output)>& produce);
+// --check compares whole outputs: with a shard it throws InputError (merge, then diff).
+void refuse_sharded_check(const CheckOptions& check, const Shard& shard);
 
 }  // namespace skinbake::cli

@@ -127,4 +127,9 @@ RunFunction add_diff_command(CLI::App& app) {
   };
 }
 
+void refuse_sharded_check(const CheckOptions& check, const Shard& shard) {
+  if (shard.sharded() && !check.expected.empty())
+    throw InputError("--check compares a whole output: merge the shards, then run skinbake diff");
+}
+
 }  // namespace skinbake::cli

@@ -15,3 +15,16 @@ void add_frame_options(CLI::App& cmd, FrameOptions& options) {
 }
 
 }  // namespace skinbake::cli
+
+namespace skinbake::cli {
+
+void add_shard_options(CLI::App& cmd, FrameOptions& options) {
+  cmd.add_option("--shard", options.shard,
+                 "Do chunk K (0-based) of N contiguous chunks of the frames: K/N, or auto to read "
+                 "the scheduler's index (Slurm, Kubernetes, AWS Batch, GNU parallel)");
+  cmd.add_option("--shard-count", options.shard_count,
+                 "With --shard auto: the number of shards, where the scheduler gives only an index "
+                 "(default: $SKINBAKE_SHARD_COUNT)");
+}
+
+}  // namespace skinbake::cli

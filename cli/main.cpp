@@ -18,9 +18,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", skinbake::kVersion);
   app.require_subcommand(1);
   std::vector<skinbake::cli::RunFunction> commands = {
-      skinbake::cli::add_info_command(app), skinbake::cli::add_bake_command(app),
+      skinbake::cli::add_info_command(app),   skinbake::cli::add_bake_command(app),
       skinbake::cli::add_render_command(app), skinbake::cli::add_weights_command(app),
-      skinbake::cli::add_diff_command(app)};
+      skinbake::cli::add_diff_command(app),   skinbake::cli::add_merge_command(app)};
 
   // Hidden: the build generates the installed bash completion from this.
   if (argc == 2 && std::string(argv[1]) == "--bash-completion") {

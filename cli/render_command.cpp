@@ -35,6 +35,7 @@ RunFunction add_render_command(CLI::App& app) {
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     RenderSequenceOptions options = to_sequence_options(o->render);
+    refuse_sharded_check(o->check, options.shard);
     Diagnostics diagnostics;
     const Scene scene = load_scene(o->render.asset, diagnostics);
     if (o->weights_pass) {

@@ -41,6 +41,7 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
   cmd.add_option("asset", o.asset, "Asset (.gltf, .glb, .dae, .fbx, ...)")->required();
   cmd.add_option("outdir", o.output, "Folder for the images and manifest.json")->required();
   add_frame_options(cmd, o.frames);
+  add_shard_options(cmd, o.frames);
   cmd.add_option("--size", o.size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd.add_option("--format", o.format, "png, exr, tif or jpg")->capture_default_str();
   cmd.add_option("--pattern", o.pattern, "File name pattern, printf-style frame number")
@@ -93,15 +94,23 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
   check_png_compression(o.png_compression);  // before the asset is loaded
   options.png_compression = o.png_compression;
   options.resume = o.resume;
+  options.shard = resolve_shard(o.frames);
   options.gl = GlOptions{parse_gl_backend(o.gl), o.device};
-  options.command_options = {{"clip", o.frames.clip},      {"fps", o.frames.fps},
-                             {"frames", o.frames.frames},  {"size", o.size},
-                             {"format", o.format},         {"pattern", o.pattern},
-                             {"camera", o.camera},         {"fov", o.fov},
-                             {"background", o.background}, {"msaa", o.msaa},
-                             {"shading", o.shading},       {"skinning", o.skinning},
-                             {"depth", o.depth},           {"png_compression", o.png_compression},
-                             {"resume", o.resume},         {"gl", o.gl},
+  options.command_options = {{"clip", o.frames.clip},
+                             {"fps", o.frames.fps},
+                             {"frames", o.frames.frames},
+                             {"size", o.size},
+                             {"format", o.format},
+                             {"pattern", o.pattern},
+                             {"camera", o.camera},
+                             {"fov", o.fov},
+                             {"background", o.background},
+                             {"msaa", o.msaa},
+                             {"shading", o.shading},
+                             {"skinning", o.skinning},
+                             {"depth", o.depth},
+                             {"png_compression", o.png_compression},
+                             {"gl", o.gl},
                              {"device", o.device}};
   return options;
 }

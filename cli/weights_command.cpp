@@ -45,6 +45,7 @@ RunFunction add_weights_command(CLI::App& app) {
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     RenderSequenceOptions options = to_sequence_options(o->render);
+    refuse_sharded_check(o->check, options.shard);
     const WeightMode mode = parse_weight_mode(o->mode);
     if (o->contours < 0 || o->contours > 100)
       throw InputError(fmt::format("--contours must be 0 to 100, not {}", o->contours));

@@ -28,6 +28,8 @@ add_library(skinbake_lib STATIC
   core/thread_pool.cpp
   core/sha256.cpp
   core/stop_signal.cpp
+  jobs/merge.cpp
+  jobs/shard.cpp
   scene/scene.cpp
   import/assimp_import.cpp
   import/collada_file.cpp

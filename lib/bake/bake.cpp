@@ -8,6 +8,7 @@
 #include "anim/pose.h"
 #include "cache/atomic_file.h"
 #include "core/error.h"
+#include "core/sha256.h"
 #include "core/stop_signal.h"
 #include "core/thread_pool.h"
 #include "core/version.h"
@@ -21,6 +22,19 @@ CacheSpace parse_space(const std::string& name) {
   if (name == "world") return CacheSpace::kWorld;
   if (name == "rest") return CacheSpace::kRest;
   throw InputError(fmt::format("--space must be world or rest, not '{}'", name));
+}
+
+std::filesystem::path bake_output_path(const BakeOptions& options) {
+  // OBJ frames are named by absolute frame number, so shards share one sequence.
+  if (!options.shard.sharded() || options.format == CacheFormat::kObj) return options.output;
+  return shard_path(options.output, options.shard);
+}
+
+std::filesystem::path bake_manifest_path(const BakeOptions& options) {
+  std::filesystem::path path =
+      options.shard.sharded() ? shard_path(options.output, options.shard) : options.output;
+  path += ".json";
+  return path;
 }
 
 namespace {
@@ -117,8 +131,18 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   std::error_code ec;
   if (std::filesystem::is_directory(options.output, ec))
     throw OutputError(fmt::format("{}: is a folder, not a cache file", options.output.string()));
+  if (options.shard.sharded() && options.format == CacheFormat::kUsda)
+    throw InputError(
+        "--shard: a USD text cache cannot be sharded; bake the shards as PC2, MDD, NPY or OBJ");
   remove_stale_temporaries(options.output.parent_path());  // left by a killed bake
-  const FrameRange& range = selection.range;
+  const Chunk chunk = shard_chunk(selection.range.count(), options.shard);
+  if (chunk.count == 0)
+    throw InputError(fmt::format("--shard {}/{}: the selection has only {} frames",
+                                 options.shard.index, options.shard.count,
+                                 selection.range.count()));
+  FrameRange range = selection.range;  // this process's frames
+  range.first = selection.range.first + chunk.first;
+  range.last = range.first + chunk.count - 1;
 
   CacheLayout layout;
   layout.first_frame = range.first;
@@ -152,7 +176,7 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   std::unique_ptr<GpuSkinner> gpu;
   if (context) gpu = std::make_unique<GpuSkinner>(scene, meshes, options.skinning);
   const std::unique_ptr<CacheWriter> writer =
-      open_cache_writer(options.format, options.output, layout);
+      open_cache_writer(options.format, bake_output_path(options), layout);
 
   std::vector<glm::vec3> positions, normals;
   auto write = [&](int frame) {
@@ -234,6 +258,7 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   nlohmann::json& manifest = report.manifest;
   manifest["skinbake_version"] = kVersion;
   manifest["asset"] = scene.source;
+  manifest["asset_sha256"] = sha256_of_file(scene.source);  // what `merge` checks shards against
   manifest["format"] = cache_format_name(options.format);
   manifest["clip"] =
       selection.clip ? nlohmann::json(scene.clips[*selection.clip].name) : nlohmann::json(nullptr);
@@ -252,13 +277,17 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
     parts.push_back(
         {{"name", part.name}, {"first_vertex", part.first_vertex}, {"vertices", part.vertices}});
   manifest["meshes"] = parts;
+  if (options.shard.sharded())
+    manifest["shard"] = {{"index", options.shard.index},
+                         {"count", options.shard.count},
+                         {"first_frame", selection.range.first},
+                         {"last_frame", selection.range.last}};
   if (report.gl)
     manifest["gl"] = {{"backend", report.gl->backend},
                       {"device", report.gl->device},
                       {"renderer", report.gl->renderer},
                       {"version", report.gl->version}};
-  std::filesystem::path manifest_path = options.output;
-  manifest_path += ".json";
+  const std::filesystem::path manifest_path = bake_manifest_path(options);
   AtomicFile file(manifest_path);
   file.write(manifest.dump(2) + "\n");
   file.commit();

@@ -12,6 +12,7 @@
 
 #include "cache/cache_writer.h"
 #include "gl/gl_context.h"
+#include "jobs/shard.h"
 #include "scene/scene.h"
 #include "skin/skinner_choice.h"
 #include "skin/skinning_method.h"
@@ -33,7 +34,16 @@ struct BakeOptions {
   SkinnerKind skinner = SkinnerKind::kAuto;
   SkinningMethod skinning = SkinningMethod::kLinear;
   GlOptions gl;
+  // This process's share of the frames (jobs/shard.h): a single-file cache is written as
+  // "<stem>.shard-K-of-N<ext>" holding its own frames from its own start frame, OBJ frames go
+  // beside the others; `skinbake merge` combines the parts. USD text cannot be sharded.
+  Shard shard;
 };
+
+// The cache file a bake writes (`options.output`, or its shard name) and its manifest
+// ("<cache>.json"; for an OBJ sequence "<output>.json", tagged for a shard).
+std::filesystem::path bake_output_path(const BakeOptions& options);
+std::filesystem::path bake_manifest_path(const BakeOptions& options);
 
 struct BakeReport {
   int frames = 0;

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 
@@ -20,8 +21,27 @@ namespace {
 
 }  // namespace
 
+namespace {
+
+// This machine's name, as temporaries record it: shards on several machines write into one
+// shared folder (NFS, a Kubernetes volume), where a pid means nothing without its host.
+const std::string& host_name() {
+  static const std::string name = [] {
+    char buffer[256] = {};
+    if (::gethostname(buffer, sizeof buffer - 1) != 0) return std::string("localhost");
+    std::string host(buffer);
+    for (char& c : host)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-') c = '_';
+    return host.empty() ? std::string("localhost") : host;
+  }();
+  return name;
+}
+
+}  // namespace
+
 std::filesystem::path temporary_name(const std::filesystem::path& path, long pid) {
-  return path.parent_path() / fmt::format(".{}.skinbake-{}.tmp", path.filename().string(), pid);
+  return path.parent_path() /
+         fmt::format(".{}.skinbake-{}-{}.tmp", path.filename().string(), host_name(), pid);
 }
 
 AtomicFile::AtomicFile(std::filesystem::path path) : path_(std::move(path)) {
@@ -59,7 +79,8 @@ void AtomicFile::commit() {
 
 namespace {
 
-// The pid in a temporary's name `.NAME.skinbake-PID.tmp`, or -1 when `name` is not one (names in
+// The pid in a temporary's name `.NAME.skinbake-HOST-PID.tmp` (or `.NAME.skinbake-PID.tmp`, as
+// earlier versions wrote), or -1 when `name` is not one or belongs to another host (names in
 // the folder are anyone's: parsed by hand, every length bounded).
 long temporary_owner(const std::string& name) {
   static const std::string kMarker = ".skinbake-", kSuffix = ".tmp";
@@ -68,8 +89,13 @@ long temporary_owner(const std::string& name) {
     return -1;
   const size_t marker = name.rfind(kMarker, name.size() - kSuffix.size());
   if (marker == std::string::npos || marker < 2) return -1;
-  const std::string digits =
+  std::string owner =
       name.substr(marker + kMarker.size(), name.size() - kSuffix.size() - marker - kMarker.size());
+  if (const size_t dash = owner.rfind('-'); dash != std::string::npos) {
+    if (owner.compare(0, dash, host_name()) != 0 || dash != host_name().size()) return -1;
+    owner.erase(0, dash + 1);
+  }
+  const std::string& digits = owner;
   if (digits.empty() || digits.size() > 9 ||
       digits.find_first_not_of("0123456789") != std::string::npos)
     return -1;

@@ -3,9 +3,11 @@
 // Every write is checked, and the data reach the disk (fsync) before the rename, so a crash or a
 // power cut after commit() cannot leave a torn file under the final name either.
 //
-// Temporaries are named ".<name>.skinbake-<pid>.tmp" in the destination's folder: recognisable,
-// hidden, and tied to the process that writes them, so that the next run into the same folder
-// can remove those whose process is gone (remove_stale_temporaries), e.g. after kill -9.
+// Temporaries are named ".<name>.skinbake-<host>-<pid>.tmp" in the destination's folder:
+// recognisable, hidden, and tied to the process that writes them, so that the next run into the
+// same folder can remove those whose process is gone (remove_stale_temporaries), e.g. after
+// kill -9. The host name keeps shards on other machines, writing into the same shared folder,
+// from removing each other's temporaries.
 #pragma once
 
 #include <filesystem>
@@ -37,7 +39,8 @@ class AtomicFile {
 // The temporary name AtomicFile uses for `path` in process `pid`.
 std::filesystem::path temporary_name(const std::filesystem::path& path, long pid);
 
-// Removes skinbake temporaries in `folder` whose writing process no longer runs; returns how many.
+// Removes skinbake temporaries in `folder` whose writing process, on this host, no longer runs;
+// returns how many. Other hosts' temporaries are left alone.
 // A missing folder is not an error.
 int remove_stale_temporaries(const std::filesystem::path& folder);
 

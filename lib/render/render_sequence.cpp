@@ -36,6 +36,10 @@ std::string frame_file_name(const std::string& pattern, int frame, ImageFormat f
   return name + image_extension(format);
 }
 
+std::string manifest_file_name(const Shard& shard) {
+  return shard.sharded() ? "manifest." + shard_tag(shard) + ".json" : "manifest.json";
+}
+
 namespace {
 
 // The frame files an earlier manifest in the folder recorded, with their sizes and hashes.
@@ -83,7 +87,14 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
   if (options.rest_pose)
     selection = FrameSelection{std::nullopt, frame_range(0.0, options.fps, "0")};
-  const FrameRange& range = selection.range;
+  const FrameRange& range = selection.range;  // what the camera frames
+  const Chunk chunk = shard_chunk(range.count(), options.shard);
+  if (chunk.count == 0)
+    throw InputError(fmt::format("--shard {}/{}: the selection has only {} frames",
+                                 options.shard.index, options.shard.count, range.count()));
+  FrameRange todo_range = range;  // what this process renders
+  todo_range.first = range.first + chunk.first;
+  todo_range.last = todo_range.first + chunk.count - 1;
   const RenderSettings& settings = options.settings;
   if (settings.width < 1 || settings.height < 1 || settings.width > kMaxImageSize ||
       settings.height > kMaxImageSize)
@@ -170,16 +181,17 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   };
 
   if (camera_node >= 0) report.camera = camera_at(range.first);  // what the manifest records
+  const std::filesystem::path manifest_path =
+      options.output_dir / manifest_file_name(options.shard);
 
   // Pipeline: frame k + 1 is drawn while frame k's pixels come back (pixel buffer objects), and
   // encoding runs on worker threads (bounded queue, so memory stays flat).
   nlohmann::json frames = nlohmann::json::array();
   std::vector<int> todo;
   const std::map<std::string, WrittenFile> previous =
-      options.resume ? recorded_files(options.output_dir / "manifest.json")
-                     : std::map<std::string, WrittenFile>{};
+      options.resume ? recorded_files(manifest_path) : std::map<std::string, WrittenFile>{};
   std::map<std::string, WrittenFile> kept;  // frames --resume verified and skips
-  for (int frame = range.first; frame <= range.last; ++frame) {
+  for (int frame = todo_range.first; frame <= todo_range.last; ++frame) {
     const std::string name = frame_file_name(options.pattern, frame, options.format);
     frames.push_back({{"frame", frame}, {"time", range.time(frame)}, {"file", name}});
     std::vector<std::string> files = {name};
@@ -222,7 +234,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
           options.format, std::move(pass), options.depth);
     }
     ++report.rendered;
-    if (progress) progress(report.skipped + report.rendered, range.count());
+    if (progress) progress(report.skipped + report.rendered, todo_range.count());
     if (stop_requested()) break;  // the frames in flight are dropped; the written ones kept
   }
   writers.finish();
@@ -246,7 +258,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (done) listed.push_back(frame);
   }
   frames = listed;
-  if (todo.empty() && progress) progress(range.count(), range.count());
+  if (todo.empty() && progress) progress(todo_range.count(), todo_range.count());
 
   nlohmann::json& manifest = report.manifest;
   manifest["skinbake_version"] = kVersion;
@@ -272,7 +284,12 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
                     {"version", report.gl.version}};
   manifest["options"] = options.command_options;
   manifest["complete"] = signal == 0;
-  AtomicFile file(options.output_dir / "manifest.json");
+  if (options.shard.sharded())
+    manifest["shard"] = {{"index", options.shard.index},
+                         {"count", options.shard.count},
+                         {"first_frame", range.first},
+                         {"last_frame", range.last}};
+  AtomicFile file(manifest_path);
   file.write(manifest.dump(2) + "\n");
   file.commit();
   if (signal) throw Interrupted(signal);

@@ -1,5 +1,5 @@
 // `skinbake render`: one image per frame of the GPU-skinned animation, named by absolute frame
-// number, plus manifest.json (written last, atomically).
+// number, plus manifest.json (written last, atomically; manifest.shard-K-of-N.json for a shard).
 #pragma once
 
 #include <filesystem>
@@ -11,6 +11,7 @@
 #include "core/diagnostics.h"
 #include "gl/gl_context.h"
 #include "image/image_io.h"
+#include "jobs/shard.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
@@ -29,6 +30,9 @@ struct RenderSequenceOptions {
   int png_compression = kDefaultPngCompression;  // zlib level 0-9
   int encode_threads = 0;  // writer threads; 0: one per core, at most 4 (README "Performance")
   bool resume = false;     // skip frames whose files exist (complete: they are renamed into place)
+  // This process's share of the frames (jobs/shard.h). The camera still frames the whole
+  // selection; the manifest is manifest.shard-K-of-N.json, which `skinbake merge` combines.
+  Shard shard;
   GlOptions gl;
   bool rest_pose = false;  // one frame (0) of the rest pose instead of the clip's frames
   std::function<void(Image&)> overlay;  // applied to every image before it is written
@@ -47,6 +51,9 @@ struct RenderSequenceReport {
   Camera camera;
   nlohmann::json manifest;
 };
+
+// The manifest's file name: manifest.json, or manifest.shard-K-of-N.json for a shard.
+std::string manifest_file_name(const Shard& shard);
 
 // The file name of `frame` for `pattern` (printf-style %d, %0Nd; other text kept) plus extension.
 std::string frame_file_name(const std::string& pattern, int frame, ImageFormat format);

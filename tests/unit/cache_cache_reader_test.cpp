@@ -55,5 +55,17 @@ TEST(AtomicFile, StaleTemporaryNamesAreParsedSafely) {
   EXPECT_FALSE(std::filesystem::exists(dir / ".frame.png.skinbake-999999999.tmp"));
 }
 
+TEST(AtomicFile, OnlyThisHostsStaleTemporariesAreRemoved) {
+  test::TempDir dir;
+  // A shard on another machine writing into the same shared folder: its pid is not ours to test.
+  const std::filesystem::path other = dir / ".frame_0001.png.skinbake-render-node-7-999999999.tmp";
+  const std::filesystem::path ours = temporary_name(dir / "frame_0002.png", 999999999);
+  std::ofstream(other) << "x";
+  std::ofstream(ours) << "x";
+  EXPECT_EQ(remove_stale_temporaries(dir.path()), 1);
+  EXPECT_TRUE(std::filesystem::exists(other));
+  EXPECT_FALSE(std::filesystem::exists(ours));
+}
+
 }  // namespace
 }  // namespace skinbake
