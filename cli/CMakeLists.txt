@@ -8,6 +8,8 @@ add_executable(skinbake
   weights_command.cpp
   diff_command.cpp
   merge_command.cpp
+  batch_command.cpp
+  app.cpp
   frame_options.cpp
   memory_option.cpp
   bash_completion.cpp

@@ -36,6 +36,10 @@ RunFunction add_diff_command(CLI::App& app);
 // `skinbake merge OUT PARTS...|FOLDER [--quiet]`: shard outputs into one (jobs/merge.h).
 RunFunction add_merge_command(CLI::App& app);
 
+// `skinbake batch JOBS.json [--jobs N] [--shard K/N|auto] [--dry-run] [--quiet]`: many
+// commands, each in a child process (jobs/batch.h, jobs/process_runner.h).
+RunFunction add_batch_command(CLI::App& app);
+
 // The comparison options, shared by `diff` and the commands' --check.
 struct DiffCliOptions {
   DiffOptions options;

@@ -5,22 +5,16 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app.h"
 #include "bash_completion.h"
-#include "commands.h"
 #include "core/error.h"
 #include "core/stop_signal.h"
-#include "core/version.h"
 #include "printable.h"
 
 int main(int argc, char** argv) {
   using skinbake::ExitCode;
   CLI::App app{"skinbake: headless batch baker for skinned, animated assets (glTF, COLLADA, FBX)"};
-  app.set_version_flag("--version", skinbake::kVersion);
-  app.require_subcommand(1);
-  std::vector<skinbake::cli::RunFunction> commands = {
-      skinbake::cli::add_info_command(app),   skinbake::cli::add_bake_command(app),
-      skinbake::cli::add_render_command(app), skinbake::cli::add_weights_command(app),
-      skinbake::cli::add_diff_command(app),   skinbake::cli::add_merge_command(app)};
+  std::vector<skinbake::cli::RunFunction> commands = skinbake::cli::add_commands(app);
 
   // Hidden: the build generates the installed bash completion from this.
   if (argc == 2 && std::string(argv[1]) == "--bash-completion") {

@@ -28,7 +28,9 @@ add_library(skinbake_lib STATIC
   core/thread_pool.cpp
   core/sha256.cpp
   core/stop_signal.cpp
+  jobs/batch.cpp
   jobs/merge.cpp
+  jobs/process_runner.cpp
   jobs/shard.cpp
   scene/scene.cpp
   import/assimp_import.cpp

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package that building, testing and benchmarking skinbake needs, and
-# with --test-venv the test-only Python venv too (scripts/test.sh asks for it; building and the
-# example do not need PyPI). Idempotent: when everything is already installed it only checks.
+# Installs every Debian 12 package that building and benchmarking skinbake needs, and with
+# --test what only the test suite needs too: Slurm, munge and GNU parallel (tests/scheduler) and
+# the Python venv with usd-core (scripts/test.sh asks for it; building and the example need
+# neither a scheduler nor PyPI). Idempotent: when everything is already installed it only checks.
 set -euo pipefail
 
 PACKAGES=(
@@ -19,13 +20,22 @@ PACKAGES=(
   clang libclang-rt-14-dev
   python3-venv
 )
+# Test-only: the schedulers tests/scheduler runs skinbake under.
+TEST_PACKAGES=(slurm-wlm munge parallel)
+TESTS=0
+case ${1:-} in
+  --test | --test-venv) TESTS=1 ;;  # --test-venv: the flag's earlier name
+  "") ;;
+  *) echo "usage: scripts/setup.sh [--test]" >&2; exit 2 ;;
+esac
+[ $TESTS = 1 ] && PACKAGES+=("${TEST_PACKAGES[@]}")
 
 # Test-only Python packages, in a venv of their own: usd-core (OpenUSD's Python bindings; Debian 12
 # packages no OpenUSD) reads back the USD caches that tests/e2e/cli_usd_test.cpp bakes.
 VENV=${SKINBAKE_TEST_VENV:-/opt/skinbake/test-venv}
 USD_CORE=usd-core==26.11
 install_test_venv() {
-  [ "${1:-}" = --test-venv ] || return 0
+  [ $TESTS = 1 ] || return 0
   if "$VENV/bin/python" -c "import pxr.Usd" 2>/dev/null; then return; fi
   echo "setup: installing $USD_CORE into $VENV"
   mkdir -p "$(dirname "$VENV")"
@@ -42,7 +52,7 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages already installed"
-  install_test_venv "$@"
+  install_test_venv
   exit 0
 fi
 
@@ -54,5 +64,5 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-install_test_venv "$@"
+install_test_venv
 echo "setup: done"

@@ -13,7 +13,7 @@ case $mode in
   all | --suite | --sanitize | --fuzz) ;;
   *) echo "usage: scripts/test.sh [--suite|--sanitize|--fuzz]" >&2; exit 2 ;;
 esac
-bash scripts/setup.sh --test-venv
+bash scripts/setup.sh --test
 
 suite() {
   BUILD_DIR=build bash scripts/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo

@@ -50,12 +50,13 @@ set(UNIT_TESTS
   unit/image_image_io_test.cpp
   unit/report_scene_info_test.cpp
   unit/jobs_shard_test.cpp
+  unit/jobs_batch_test.cpp
 )
 add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp e2e/cli_shard_test.cpp)
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp e2e/cli_shard_test.cpp e2e/cli_batch_test.cpp)
 target_link_libraries(e2e_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 add_dependencies(e2e_tests skinbake make_tube)
 gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)
@@ -73,3 +74,12 @@ if(SKINBAKE_SANITIZE)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sanitizer/dynamic_tls_test.sh
                    $<TARGET_FILE:dynamic_tls_leak_check> $<TARGET_FILE:dynamic_tls_module>)
 endif()
+
+# Scale-out on real schedulers (tests/scheduler): a private Slurm cluster, GNU parallel, and the
+# Kubernetes and AWS Batch examples run once per index. Exit 77 = skipped (tool not installed).
+foreach(test slurm parallel container_index)
+  add_test(NAME Scheduler.${test}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scheduler/${test}_test.sh
+                   $<TARGET_FILE:skinbake> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Scheduler.${test} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()

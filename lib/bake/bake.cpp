@@ -134,6 +134,9 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   if (options.shard.sharded() && options.format == CacheFormat::kUsda)
     throw InputError(
         "--shard: a USD text cache cannot be sharded; bake the shards as PC2, MDD, NPY or OBJ");
+  // The folder is made as render makes its own, so that a batch's outputs can be "out/{asset}/...".
+  if (!options.output.parent_path().empty())
+    std::filesystem::create_directories(options.output.parent_path(), ec);
   remove_stale_temporaries(options.output.parent_path());  // left by a killed bake
   const Chunk chunk = shard_chunk(selection.range.count(), options.shard);
   if (chunk.count == 0)

@@ -14,11 +14,15 @@ namespace skinbake {
 namespace {
 
 std::string slurp(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(fmt::format("{}: cannot be read", path.string()));
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  // One read into a buffer of the file's size: merge reads whole caches of 100 MB and more.
+  const std::streamoff size = in.tellg();
+  std::string bytes(size > 0 ? static_cast<size_t>(size) : 0, '\0');
+  in.seekg(0);
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    throw InputError(fmt::format("{}: cannot be read", path.string()));
+  return bytes;
 }
 
 // (frames, points) from an NPY header's "'shape': (F, P, 3)", or nullopt. By hand, not std::regex:

@@ -2,6 +2,7 @@
 // computed here, on both GL backends and the CPU skinner; exit codes 2, 3 and 4 with nothing
 // written; memory flat with the frame count.
 #include <cstring>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -160,9 +161,17 @@ TEST(CliBakeFailures, ExitCodesAndNothingWritten) {
   EXPECT_EQ(run_skinbake({"bake", kTube, out, "--space", "camera"}).exit_code, 2);
   EXPECT_EQ(run_skinbake({"bake", kTube, out, "--clip", "nope"}).exit_code, 2);
   EXPECT_EQ(run_skinbake({"bake", (dir / "missing.gltf").string(), out}).exit_code, 2);
-  r = run_skinbake({"bake", kTube, (dir / "no/such/dir/x.pc2").string()});
+  // A folder that cannot be made (a file is in the way): exit 4, and nothing else written.
+  std::ofstream(dir / "file") << "x";
+  r = run_skinbake({"bake", kTube, (dir / "file/sub/x.pc2").string()});
   EXPECT_EQ(r.exit_code, 4) << r.err;
-  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()),
+                          std::filesystem::directory_iterator()),
+            1);
+  // Missing folders are made, as render makes its output folder.
+  r = run_skinbake({"bake", kTube, (dir / "new/sub/x.pc2").string(), "--quiet"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "new/sub/x.pc2"));
 }
 
 TEST(CliBakeOptions, RigidMeshesNormalsAndDevices) {
