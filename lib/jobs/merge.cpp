@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -132,23 +133,34 @@ void write_manifest(const fs::path& path, const json& manifest) {
   file.commit();
 }
 
-// --- image and weights sequences ------------------------------------------------------------
-
-MergeReport merge_frames(const fs::path& folder, const std::vector<fs::path>& inputs) {
+// The parts `inputs` name: a folder stands for each file in it that `is_shard_manifest` accepts,
+// any other input for the manifest `manifest_of` gives for it.
+std::vector<Part> collect_parts(const std::vector<fs::path>& inputs,
+                                const std::function<bool(const fs::path&)>& is_shard_manifest,
+                                const std::function<fs::path(const fs::path&)>& manifest_of) {
   std::vector<Part> parts;
   for (const fs::path& input : inputs) {
     std::error_code ec;
-    if (fs::is_directory(input, ec)) {
-      for (const auto& entry : fs::directory_iterator(input, ec)) {
-        const std::string name = entry.path().filename().string();
-        if (name.rfind("manifest.shard-", 0) == 0 && entry.path().extension() == ".json" &&
-            parse_shard_tag(entry.path().stem().string()))
-          parts.push_back(read_part(entry.path()));
-      }
-    } else {
-      parts.push_back(read_part(input));
+    if (!fs::is_directory(input, ec)) {
+      parts.push_back(read_part(manifest_of(input)));
+      continue;
     }
+    for (const auto& entry : fs::directory_iterator(input, ec))
+      if (is_shard_manifest(entry.path())) parts.push_back(read_part(entry.path()));
   }
+  return parts;
+}
+
+// --- image and weights sequences ------------------------------------------------------------
+
+MergeReport merge_frames(const fs::path& folder, const std::vector<fs::path>& inputs) {
+  std::vector<Part> parts = collect_parts(
+      inputs,
+      [](const fs::path& file) {
+        return file.filename().string().rfind("manifest.shard-", 0) == 0 &&
+               file.extension() == ".json" && parse_shard_tag(file.stem().string());
+      },
+      [](const fs::path& input) { return input; });
   parts = check_parts(std::move(parts));
   json merged = parts.front().manifest;
   merged.erase("shard");
@@ -206,26 +218,19 @@ MergeReport merge_cache(const fs::path& output, const std::vector<fs::path>& inp
     throw InputError(
         fmt::format("{}: USD text caches are not sharded, so not merged", output.string()));
   const std::string stem = output.stem().string(), ext = output.extension().string();
-  std::vector<Part> parts;
-  for (const fs::path& input : inputs) {
-    std::error_code ec;
-    if (fs::is_directory(input, ec)) {
-      // Every "<stem>.shard-K-of-N<ext>.json" in the folder.
-      for (const auto& entry : fs::directory_iterator(input, ec)) {
-        const std::string name = entry.path().filename().string();
-        const std::string tail = ext + ".json";
+  // In a folder: every "<stem>.shard-K-of-N<ext>.json".
+  std::vector<Part> parts = collect_parts(
+      inputs,
+      [&](const fs::path& file) {
+        const std::string name = file.filename().string(), tail = ext + ".json";
         if (name.size() <= stem.size() + tail.size() + 1 || name.rfind(stem + ".", 0) != 0 ||
             name.compare(name.size() - tail.size(), tail.size(), tail) != 0)
-          continue;
+          return false;
         const std::string middle =
             name.substr(stem.size() + 1, name.size() - stem.size() - 1 - tail.size());
-        if (middle.rfind("shard-", 0) == 0 && parse_shard_tag(middle))
-          parts.push_back(read_part(entry.path()));
-      }
-    } else {
-      parts.push_back(read_part(cache_manifest_of(input)));
-    }
-  }
+        return middle.rfind("shard-", 0) == 0 && parse_shard_tag(middle).has_value();
+      },
+      cache_manifest_of);
   parts = check_parts(std::move(parts));
   const json& model = parts.front().manifest;
   if (model.value("format", "") != cache_format_name(format))
