@@ -8,6 +8,7 @@ add_executable(skinbake
   weights_command.cpp
   diff_command.cpp
   merge_command.cpp
+  vat_command.cpp
   batch_command.cpp
   app.cpp
   frame_options.cpp

@@ -33,6 +33,11 @@ RunFunction add_weights_command(CLI::App& app);
 //  [--hardfail T] [--cache-tol REL] [--diff-dir DIR] [--report FILE.json] [--junit FILE.xml]`
 RunFunction add_diff_command(CLI::App& app);
 
+// `skinbake vat ASSET OUTDIR [frame options] [--layout openvat|rows] [--max-width N] [--pot]
+//  [--position offset|absolute] [--normals none|texture|packed] [--format exr-half|exr-float|png16]
+//  [--name N] [--include-rigid] [--skinner] [--skinning] [--gl] [--device] [--verbose] [--quiet]`
+RunFunction add_vat_command(CLI::App& app);
+
 // `skinbake merge OUT PARTS...|FOLDER [--quiet]`: shard outputs into one (jobs/merge.h).
 RunFunction add_merge_command(CLI::App& app);
 

@@ -29,6 +29,9 @@ add_library(skinbake_lib STATIC
   core/sha256.cpp
   core/stop_signal.cpp
   jobs/batch.cpp
+  vat/vat.cpp
+  vat/vat_layout.cpp
+  vat/vat_mesh.cpp
   jobs/merge.cpp
   jobs/process_runner.cpp
   jobs/shard.cpp

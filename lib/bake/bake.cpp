@@ -124,20 +124,11 @@ std::unique_ptr<GlContext> choose_skinner(const BakeOptions& options, BakeReport
 
 }  // namespace
 
-BakeReport bake(const Scene& scene, const BakeOptions& options,
-                const std::function<void(int, int)>& progress) {
+BakeReport skin_frames(const Scene& scene, const BakeOptions& options,
+                       const std::function<void(const CacheLayout&)>& ready, const FrameSink& sink,
+                       const std::function<void(int, int)>& progress) {
   const FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
   const std::vector<int> meshes = select_meshes(scene, options.include_rigid);
-  std::error_code ec;
-  if (std::filesystem::is_directory(options.output, ec))
-    throw OutputError(fmt::format("{}: is a folder, not a cache file", options.output.string()));
-  if (options.shard.sharded() && options.format == CacheFormat::kUsda)
-    throw InputError(
-        "--shard: a USD text cache cannot be sharded; bake the shards as PC2, MDD, NPY or OBJ");
-  // The folder is made as render makes its own, so that a batch's outputs can be "out/{asset}/...".
-  if (!options.output.parent_path().empty())
-    std::filesystem::create_directories(options.output.parent_path(), ec);
-  remove_stale_temporaries(options.output.parent_path());  // left by a killed bake
   const Chunk chunk = shard_chunk(selection.range.count(), options.shard);
   if (chunk.count == 0)
     throw InputError(fmt::format("--shard {}/{}: the selection has only {} frames",
@@ -147,7 +138,9 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   range.first = selection.range.first + chunk.first;
   range.last = range.first + chunk.count - 1;
 
-  CacheLayout layout;
+  BakeReport report;
+  report.selection = selection;
+  CacheLayout& layout = report.layout;
   layout.first_frame = range.first;
   layout.frame_count = range.count();
   layout.fps = range.fps;
@@ -156,8 +149,8 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   const std::vector<glm::dmat4> rest_globals = global_matrices(scene, rest_pose(scene));
   for (int m : meshes) {
     const Mesh& mesh = scene.meshes[m];
-    CacheLayout::MeshPart part{mesh.name, layout.vertices, mesh.positions.size(), mesh.indices,
-                               mesh.uv0};
+    CacheLayout::MeshPart part{mesh.name,   layout.vertices, mesh.positions.size(),
+                               mesh.indices, mesh.uv0,       m};
     const glm::dmat4 world = mesh.node >= 0 ? rest_globals[mesh.node] : glm::dmat4(1.0);
     space.ranges.emplace_back(layout.vertices, mesh.positions.size());
     space.inverse.push_back(glm::inverse(world));
@@ -166,7 +159,6 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
     layout.meshes.push_back(std::move(part));
   }
 
-  BakeReport report;
   report.frames = range.count();
   report.vertices = layout.vertices;
   auto pose_at = [&](int frame) {
@@ -178,16 +170,14 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
   const std::unique_ptr<GlContext> context = choose_skinner(options, report);
   std::unique_ptr<GpuSkinner> gpu;
   if (context) gpu = std::make_unique<GpuSkinner>(scene, meshes, options.skinning);
-  const std::unique_ptr<CacheWriter> writer =
-      open_cache_writer(options.format, bake_output_path(options), layout);
+  if (ready) ready(layout);
 
   std::vector<glm::vec3> positions, normals;
   auto write = [&](int frame) {
     if (options.space == CacheSpace::kRest) space.apply(positions, normals);
+    if (!options.normals) normals.clear();
     const auto start = Clock::now();
-    writer->write_frame(
-        frame, range.time(frame), positions,
-        options.normals ? std::span<const glm::vec3>(normals) : std::span<const glm::vec3>());
+    sink(frame, range.time(frame), positions, normals);
     report.writing_seconds += seconds_since(start);
     if (progress) progress(frame - range.first + 1, range.count());
     if (const int signal = stop_requested()) throw Interrupted(signal);  // nothing is kept
@@ -256,6 +246,37 @@ BakeReport bake(const Scene& scene, const BakeOptions& options,
       write(frame);
     }
   }
+
+  return report;
+}
+
+BakeReport bake(const Scene& scene, const BakeOptions& options,
+                const std::function<void(int, int)>& progress) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(options.output, ec))
+    throw OutputError(fmt::format("{}: is a folder, not a cache file", options.output.string()));
+  if (options.shard.sharded() && options.format == CacheFormat::kUsda)
+    throw InputError(
+        "--shard: a USD text cache cannot be sharded; bake the shards as PC2, MDD, NPY or OBJ");
+  // The folder is made as render makes its own, so that a batch's outputs can be "out/{asset}/...".
+  if (!options.output.parent_path().empty())
+    std::filesystem::create_directories(options.output.parent_path(), ec);
+  remove_stale_temporaries(options.output.parent_path());  // left by a killed bake
+  std::unique_ptr<CacheWriter> writer;
+  BakeReport report = skin_frames(
+      scene, options,
+      [&](const CacheLayout& layout) {
+        writer = open_cache_writer(options.format, bake_output_path(options), layout);
+      },
+      [&](int frame, double time, std::vector<glm::vec3>& positions,
+          std::vector<glm::vec3>& normals) {
+        writer->write_frame(frame, time, positions, normals);
+      },
+      progress);
+  const FrameSelection& selection = report.selection;
+  const CacheLayout& layout = report.layout;
+  const FrameRange range{layout.first_frame, layout.first_frame + layout.frame_count - 1,
+                         layout.fps};
 
   // Manifest first, cache last: a cache in place always has its manifest.
   nlohmann::json& manifest = report.manifest;

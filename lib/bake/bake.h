@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "anim/frame_range.h"
 #include "cache/cache_writer.h"
 #include "gl/gl_context.h"
 #include "jobs/shard.h"
@@ -52,8 +53,23 @@ struct BakeReport {
   std::string skinner_reason;               // why it did, for --verbose and the manifest
   std::optional<GlContextInfo> gl;          // set for the GPU skinner
   double skinning_seconds = 0, readback_seconds = 0, writing_seconds = 0;
-  nlohmann::json manifest;  // what was written to "<output>.json"
+  nlohmann::json manifest;   // what was written to "<output>.json"
+  FrameSelection selection;  // the clip and the whole selection (before the shard)
+  CacheLayout layout;        // this process's frames and the meshes, in cache order
 };
+
+// Receives each frame's vertices in cache order and `BakeOptions::space` (normals empty unless
+// asked for), in frame order, on the calling thread; it may take the vectors' contents.
+using FrameSink = std::function<void(int frame, double time, std::vector<glm::vec3>& positions,
+                                     std::vector<glm::vec3>& normals)>;
+
+// bake() without the writing, for the outputs that are not caches (vat): steps and skins this
+// shard's frames with the skinner `options` choose and hands each to `sink`. `ready(layout)`
+// runs once the skinner is set up (after the GL context, before the first frame), so that
+// outputs opened there do not exist when there is no GL. Throws as bake() does.
+BakeReport skin_frames(const Scene& scene, const BakeOptions& options,
+                       const std::function<void(const CacheLayout&)>& ready, const FrameSink& sink,
+                       const std::function<void(int, int)>& progress = {});
 
 // Bakes `scene` as `options` say; `progress(done, total)` is called after each frame. Throws
 // InputError (bad options for this asset), GlContextError (no GL) or OutputError.

@@ -30,6 +30,7 @@ struct CacheLayout {
     size_t first_vertex = 0, vertices = 0;
     std::vector<std::uint32_t> indices;  // triangles, mesh-local (OBJ, USD)
     std::vector<glm::vec2> uvs;          // empty or one per vertex (OBJ only)
+    int mesh = -1;                       // its index in Scene::meshes
   };
   std::vector<MeshPart> meshes;
   size_t vertices = 0;

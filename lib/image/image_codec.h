@@ -28,6 +28,10 @@ struct EncodeInput {
   const std::uint8_t* bytes = nullptr;  // 8-bit formats
   const float* floats = nullptr;        // EXR
   int png_compression = 6;              // zlib level 0-9
+  // Data textures (vertex animation textures): values stored as they are, with no colour space
+  // or alpha convention, from `floats` (EXR: float32 or half) or `words` (16-bit PNG).
+  enum class Data { kNone, kHalf, kFloat, kUint16 } data = Data::kNone;
+  const std::uint16_t* words = nullptr;
 };
 
 // What a decoder declares before any pixel is allocated.
@@ -61,7 +65,7 @@ struct ImageCodec {
                                std::size_t size, const HeaderCheck& check, Image8& image);
 };
 
-inline constexpr int kImageCodecAbi = 1;
+inline constexpr int kImageCodecAbi = 2;
 inline constexpr const char* kImageCodecFile = "libskinbake_image_codec.so";
 
 // The module's one exported symbol.

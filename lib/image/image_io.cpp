@@ -184,6 +184,24 @@ std::future<void> prefetch_image_codec() {
   });
 }
 
+namespace {
+
+// Encodes into memory, then writes with every write checked and fsynced (AtomicFile):
+// OpenImageIO's writers do not all report a short write on a full disk.
+WrittenFile encode_and_write(const std::filesystem::path& path, const EncodeInput& input) {
+  const std::filesystem::path scratch =
+      temporary_name(path.parent_path() / (path.filename().string() + ".encode"), getpid());
+  std::vector<unsigned char> encoded;
+  const std::string why = codec().encode(path.string(), input, scratch.string(), encoded);
+  if (!why.empty()) throw OutputError(fmt::format("{}: cannot be encoded: {}", path.string(), why));
+  AtomicFile file(path);
+  file.write(encoded.data(), encoded.size());
+  file.commit();
+  return WrittenFile{encoded.size(), sha256_hex(encoded.data(), encoded.size())};
+}
+
+}  // namespace
+
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
                         bool with_depth, int png_compression) {
   check_png_compression(png_compression);
@@ -217,17 +235,33 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
     }
     input.bytes = bytes.data();
   }
-  // Encoded into memory, then written with every write checked and fsynced (AtomicFile):
-  // OpenImageIO's writers do not all report a short write on a full disk.
-  const std::filesystem::path scratch =
-      temporary_name(path.parent_path() / (path.filename().string() + ".encode"), getpid());
-  std::vector<unsigned char> encoded;
-  const std::string why = codec().encode(path.string(), input, scratch.string(), encoded);
-  if (!why.empty()) throw OutputError(fmt::format("{}: cannot be encoded: {}", path.string(), why));
-  AtomicFile file(path);
-  file.write(encoded.data(), encoded.size());
-  file.commit();
-  return WrittenFile{encoded.size(), sha256_hex(encoded.data(), encoded.size())};
+  return encode_and_write(path, input);
+}
+
+WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFormat format,
+                               int width, int height, int channels,
+                               const std::vector<float>& values) {
+  using Data = EncodeInput::Data;
+  EncodeInput input{format == DataTextureFormat::kPng16 ? ImageFormat::kPng : ImageFormat::kExr,
+                    width,
+                    height,
+                    channels,
+                    nullptr,
+                    values.data(),
+                    kDefaultPngCompression};
+  input.data = format == DataTextureFormat::kPng16      ? Data::kUint16
+               : format == DataTextureFormat::kExrFloat ? Data::kFloat
+                                                        : Data::kHalf;
+  std::vector<std::uint16_t> words;
+  if (format == DataTextureFormat::kPng16) {
+    words.resize(values.size());
+    for (size_t i = 0; i < values.size(); ++i)
+      words[i] =
+          static_cast<std::uint16_t>(std::lround(std::clamp(values[i], 0.0f, 1.0f) * 65535.0f));
+    input.words = words.data();
+    input.floats = nullptr;
+  }
+  return encode_and_write(path, input);
 }
 
 namespace {

@@ -39,6 +39,17 @@ void check_png_compression(int level);
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
                         bool with_depth, int png_compression = kDefaultPngCompression);
 
+// How a data texture is stored: EXR half or float32 as given, or 16-bit PNG of values in [0, 1]
+// (rounded to 0..65535).
+enum class DataTextureFormat { kExrHalf, kExrFloat, kPng16 };
+
+// Writes a data texture (vertex animation textures): `values` holds width * height * channels
+// (3 or 4) samples, rows top to bottom, stored with no colour space. Atomic, like write_image.
+// Throws OutputError.
+WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFormat format,
+                               int width, int height, int channels,
+                               const std::vector<float>& values);
+
 // The largest image skinbake renders, and so reads back (per side).
 inline constexpr int kMaxImageSize = 16384;
 

@@ -62,6 +62,27 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
   if (in_memory) out->set_ioproxy(&memory);
   const std::string target = in_memory ? name : scratch;
   const bool exr = input.format == ImageFormat::kExr;
+  using Data = EncodeInput::Data;
+  if (input.data != Data::kNone) {
+    // A data texture: no colour space attribute (no sRGB or gAMA chunk), no alpha channel.
+    const OIIO::TypeDesc type = input.data == Data::kUint16  ? OIIO::TypeDesc::UINT16
+                                : input.data == Data::kFloat ? OIIO::TypeDesc::FLOAT
+                                                             : OIIO::TypeDesc::HALF;
+    OIIO::ImageSpec spec(input.width, input.height, input.channels, type);
+    spec.alpha_channel = -1;
+    if (exr) spec.attribute("compression", "zip");
+    if (input.format == ImageFormat::kPng) {
+      spec.attribute("png:compressionLevel", input.png_compression);
+      spec.attribute("png:filter", 0x20);
+    }
+    bool ok = out->open(target, spec);
+    ok =
+        ok && (input.data == Data::kUint16 ? out->write_image(OIIO::TypeDesc::UINT16, input.words)
+                                           : out->write_image(OIIO::TypeDesc::FLOAT, input.floats));
+    ok = out->close() && ok;
+    if (!ok) return or_unknown(out->geterror());
+    return encoded.empty() ? "the encoder wrote nothing" : "";
+  }
   OIIO::ImageSpec spec(input.width, input.height, input.channels,
                        exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
   if (input.channels >= 4) spec.alpha_channel = 3;
