@@ -63,6 +63,13 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
                  "PNG: zlib level, 0 (none, fastest) to 9 (smallest, slowest)")
       ->capture_default_str();
   cmd.add_flag("--resume", o.resume, "Skip frames whose files already exist");
+  cmd.add_option("--video", o.video,
+                 "Also encode the frames as FILE.mp4 (H.264), FILE.webm (VP9) or FILE.gif, as "
+                 "they are drawn");
+  cmd.add_flag("--video-only", o.video_only, "With --video: write the video, no frame files");
+  cmd.add_option("--crf", o.crf,
+                 "With --video: constant quality, 0 (best) to 51 (mp4, default 23) or 63 (webm, "
+                 "default 31)");
   cmd.add_option("--gl", o.gl, "GL backend: auto, egl or osmesa")->capture_default_str();
   cmd.add_option("--device", o.device, "EGL device index");
   cmd.add_flag("--quiet", o.quiet, "No progress bar");
@@ -95,6 +102,9 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
   options.png_compression = o.png_compression;
   options.resume = o.resume;
   options.shard = resolve_shard(o.frames);
+  options.video = o.video;
+  options.video_only = o.video_only;
+  options.crf = o.crf;
   options.gl = GlOptions{parse_gl_backend(o.gl), o.device};
   options.command_options = {{"clip", o.frames.clip},
                              {"fps", o.frames.fps},

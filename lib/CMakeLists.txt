@@ -67,6 +67,8 @@ add_library(skinbake_lib STATIC
   report/scene_info.cpp
   compare/diff.cpp
   image/image_io.cpp
+  image/palette.cpp
+  image/video_writer.cpp
   image/image_writer_pool.cpp
   render/camera.cpp
   render/renderer.cpp
@@ -94,9 +96,10 @@ target_link_libraries(skinbake_lib
 # The image codec module: the only code that links OpenImageIO, dlopen()ed at the first image read
 # or write (image/image_codec.h says why). libskinbake looks for it where the install puts it
 # relative to the executable (cmake/packaging.cmake), then where this build puts it.
-add_library(skinbake_image_codec MODULE image/oiio_codec.cpp)
+# It encodes videos too (image/ffmpeg_video.cpp), with the FFmpeg libraries OpenImageIO maps anyway.
+add_library(skinbake_image_codec MODULE image/oiio_codec.cpp image/ffmpeg_video.cpp)
 target_include_directories(skinbake_image_codec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(skinbake_image_codec PRIVATE PkgConfig::OpenImageIO)
+target_link_libraries(skinbake_image_codec PRIVATE PkgConfig::OpenImageIO PkgConfig::FFmpeg)
 # Only its entry point is exported: no template instance of ours interposes on OpenImageIO's own.
 set_target_properties(skinbake_image_codec PROPERTIES CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)

@@ -12,6 +12,7 @@ PACKAGES=(
   libassimp-dev libpugixml-dev
   libglm-dev
   libopenimageio-dev openimageio-tools libssl-dev
+  libavcodec-dev libavformat-dev libavutil-dev libswscale-dev
   libegl-dev libegl1-mesa-dev libgl-dev libosmesa6-dev libgl1-mesa-dri libglx-mesa0
   libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -20,8 +21,9 @@ PACKAGES=(
   clang libclang-rt-14-dev
   python3-venv
 )
-# Test-only: the schedulers tests/scheduler runs skinbake under.
-TEST_PACKAGES=(slurm-wlm munge parallel)
+# Test-only: the schedulers tests/scheduler runs skinbake under;
+# ffmpeg/ffprobe check render --video's files.
+TEST_PACKAGES=(slurm-wlm munge parallel ffmpeg)
 TESTS=0
 case ${1:-} in
   --test | --test-venv) TESTS=1 ;;  # --test-venv: the flag's earlier name

@@ -51,6 +51,22 @@ struct Image8 {
   std::vector<std::uint8_t> data;
 };
 
+// A video being encoded (FFmpeg's libraries, in the module: OpenImageIO already maps them).
+struct VideoEncoder;
+struct VideoSettings {
+  std::string container;  // "mp4" (H.264, yuv420p), "webm" (VP9, yuv420p) or "gif"
+  int width = 0, height = 0;
+  double fps = 30.0;
+  int crf = -1;  // H.264 / VP9 constant quality; -1: the codec's default here (23 / 31)
+};
+// One frame: `rgb` (width * height * 3, sRGB) for mp4 and webm; for gif `indices` (one byte a
+// pixel) into `palette` (256 entries 0xAARRGGBB).
+struct VideoFrame {
+  const std::uint8_t* rgb = nullptr;
+  const std::uint8_t* indices = nullptr;
+  const std::uint32_t* palette = nullptr;
+};
+
 // Every function returns "" on success, else a one-line reason (without the file name).
 struct ImageCodec {
   int abi = 0;
@@ -63,10 +79,22 @@ struct ImageCodec {
   // Decodes `size` bytes as 8-bit; `name` lets the decoder guess the format by extension.
   std::string (*decode_memory)(const std::string& name, const unsigned char* bytes,
                                std::size_t size, const HeaderCheck& check, Image8& image);
+  // Starts encoding a video into the file `path`; `encoder` is set on success.
+  std::string (*video_open)(const std::string& path, const VideoSettings& settings,
+                            VideoEncoder*& encoder);
+  // Encodes the next frame (frames are numbered in the order they come).
+  std::string (*video_write)(VideoEncoder* encoder, const VideoFrame& frame);
+  // Flushes the encoder and writes the container's trailer when `finish`, then frees `encoder`
+  // (always: also after an error, and without finish to abandon the file).
+  std::string (*video_close)(VideoEncoder* encoder, bool finish);
 };
 
-inline constexpr int kImageCodecAbi = 2;
+inline constexpr int kImageCodecAbi = 3;
 inline constexpr const char* kImageCodecFile = "libskinbake_image_codec.so";
+
+// The loaded module's table (image_io.cpp loads it at the first call); throws OutputError when
+// the module cannot be loaded.
+const ImageCodec& image_codec();
 
 // The module's one exported symbol.
 inline constexpr const char* kImageCodecSymbol = "skinbake_image_codec";

@@ -161,13 +161,17 @@ LoadedCodec load_codec() {
                   kImageCodecFile, why));
 }
 
-// The codec, loaded at the first image read or write (image_codec.h says why not before).
 const ImageCodec& codec() {
-  static const LoadedCodec loaded = load_codec();
-  return *loaded.table;
+  return image_codec();
 }
 
 }  // namespace
+
+// The codec, loaded at the first image read or write (image_codec.h says why not before).
+const ImageCodec& image_codec() {
+  static const LoadedCodec loaded = load_codec();
+  return *loaded.table;
+}
 
 void check_png_compression(int level) {
   if (level < 0 || level > 9)

@@ -12,6 +12,13 @@
 #include "image/image_codec.h"
 
 namespace skinbake {
+
+// ffmpeg_video.cpp
+std::string video_open(const std::string& path, const VideoSettings& settings,
+                       VideoEncoder*& encoder);
+std::string video_write(VideoEncoder* encoder, const VideoFrame& frame);
+std::string video_close(VideoEncoder* encoder, bool finish);
+
 namespace {
 
 std::string or_unknown(std::string why) {
@@ -126,7 +133,8 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
   return why;
 }
 
-const ImageCodec kCodec{kImageCodecAbi, encode, decode_file, decode_memory};
+const ImageCodec kCodec{kImageCodecAbi, encode,      decode_file, decode_memory,
+                        video_open,     video_write, video_close};
 
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include "core/thread_pool.h"
 #include "core/version.h"
 #include "image/image_writer_pool.h"
+#include "image/video_writer.h"
 #include "skin/fast_skinner.h"
 
 namespace skinbake {
@@ -100,6 +101,16 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
       settings.height > kMaxImageSize)
     throw InputError(fmt::format("--size {}x{} is outside 1x1 .. {}x{}", settings.width,
                                  settings.height, kMaxImageSize, kMaxImageSize));
+  if (!options.video.empty()) {
+    check_video_settings(video_container_of(options.video), settings.width, settings.height,
+                         options.crf);
+    if (options.resume)
+      throw InputError("--video needs every frame drawn, in order: it does not go with --resume");
+    if (options.shard.sharded())
+      throw InputError("--video needs every frame in one process: it does not go with --shard");
+  } else if (options.video_only) {
+    throw InputError("--video-only needs --video FILE");
+  }
   std::error_code ec;
   std::filesystem::create_directories(options.output_dir, ec);
   if (!std::filesystem::is_directory(options.output_dir))
@@ -212,6 +223,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
           ? options.encode_threads
           : static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
   ImageWriterPool writers(threads, 2 * threads, options.png_compression);
+  std::unique_ptr<VideoWriter> video;
+  if (!options.video.empty())
+    video = std::make_unique<VideoWriter>(options.video, settings.width, settings.height, range.fps,
+                                          options.crf);
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
     while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight) {
@@ -224,8 +239,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     const int frame = todo[done];
     Image image = renderer.retrieve();
     if (options.overlay) options.overlay(image);
-    writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
-                  options.format, std::move(image), options.depth);
+    if (video) video->add(image);  // in frame order, on this thread: the encoder is sequential
+    if (!options.video_only)
+      writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
+                    options.format, std::move(image), options.depth);
     if (second) {
       Image pass = second->retrieve();
       if (options.second_overlay) options.second_overlay(pass);
@@ -238,6 +255,8 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (stop_requested()) break;  // the frames in flight are dropped; the written ones kept
   }
   writers.finish();
+  std::optional<WrittenFile> video_file;
+  if (video && !stop_requested()) video_file = video->finish();  // a stopped run keeps no video
   // Each frame's size and hash, so that --resume can tell a complete frame from a broken one.
   std::map<std::string, WrittenFile> on_disk = kept;
   for (const auto& [path, file] : writers.written()) on_disk[path.filename().string()] = file;
@@ -282,6 +301,12 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   manifest["gl"] = {{"backend", report.gl.backend},
                     {"renderer", report.gl.renderer},
                     {"version", report.gl.version}};
+  if (video_file)
+    manifest["video"] = {{"file", options.video.string()},
+                         {"format", video_container_of(options.video)},
+                         {"frames", video->frames()},
+                         {"bytes", video_file->bytes},
+                         {"sha256", video_file->sha256}};
   manifest["options"] = options.command_options;
   manifest["complete"] = signal == 0;
   if (options.shard.sharded())

@@ -33,6 +33,11 @@ struct RenderSequenceOptions {
   // This process's share of the frames (jobs/shard.h). The camera still frames the whole
   // selection; the manifest is manifest.shard-K-of-N.json, which `skinbake merge` combines.
   Shard shard;
+  // A video of the frames (image/video_writer.h), encoded as they are drawn; with video_only
+  // no frame files are written. `crf`: -1 for the codec's default.
+  std::filesystem::path video;
+  bool video_only = false;
+  int crf = -1;
   GlOptions gl;
   bool rest_pose = false;  // one frame (0) of the rest pose instead of the clip's frames
   std::function<void(Image&)> overlay;  // applied to every image before it is written
