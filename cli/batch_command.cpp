@@ -23,7 +23,8 @@ namespace {
 // misspelt option or a bad value fails the whole batch before any task starts.
 void check_command_line(const std::string& jobs_file, const BatchTask& task) {
   CLI::App app;
-  add_commands(app);
+  // The run functions own the options the parsers write into: kept alive through the parse.
+  const std::vector<RunFunction> commands = add_commands(app);
   std::vector<std::string> reversed(task.args.rbegin(), task.args.rend());  // CLI11's order
   try {
     app.parse(reversed);

@@ -70,6 +70,11 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
   cmd.add_option("--crf", o.crf,
                  "With --video: constant quality, 0 (best) to 51 (mp4, default 23) or 63 (webm, "
                  "default 31)");
+  cmd.add_option("--contact-sheet", o.contact_sheet,
+                 "Also write a grid of evenly spaced frames, labelled with frame and time "
+                 "(FILE.png, .jpg, .tif or .exr)");
+  cmd.add_option("--sheet-frames", o.sheet_frames, "With --contact-sheet: at most N frames")
+      ->capture_default_str();
   cmd.add_option("--gl", o.gl, "GL backend: auto, egl or osmesa")->capture_default_str();
   cmd.add_option("--device", o.device, "EGL device index");
   cmd.add_flag("--quiet", o.quiet, "No progress bar");
@@ -105,6 +110,8 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
   options.video = o.video;
   options.video_only = o.video_only;
   options.crf = o.crf;
+  options.contact_sheet = o.contact_sheet;
+  options.sheet_frames = o.sheet_frames;
   options.gl = GlOptions{parse_gl_backend(o.gl), o.device};
   options.command_options = {{"clip", o.frames.clip},
                              {"fps", o.frames.fps},

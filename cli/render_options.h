@@ -19,9 +19,9 @@ struct RenderCliOptions {
   double fov = 40.0;
   int msaa = 4, device = -1, png_compression = kDefaultPngCompression;
   bool depth = false, resume = false, quiet = false, verbose = false;
-  std::string video;
+  std::string video, contact_sheet;
   bool video_only = false;
-  int crf = -1;
+  int crf = -1, sheet_frames = 16;
 };
 
 // Registers the positionals (asset, outdir) and every shared option on `cmd`.

@@ -40,7 +40,8 @@ set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_STRIP_FILES ON)
 # Depends: what dpkg-shlibdeps finds in the binary, plus the GL libraries skinbake dlopen()s at
-# run time (no tool can see those): EGL with Mesa's vendor library and drivers (llvmpipe), OSMesa.
+# run time (no tool can see those): EGL with Mesa's vendor library and drivers (llvmpipe), OSMesa;
+# and the font labels are drawn with.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl1, libegl-mesa0, libgl1-mesa-dri, libosmesa6")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libegl1, libegl-mesa0, libgl1-mesa-dri, libosmesa6, fonts-dejavu-core")
 include(CPack)

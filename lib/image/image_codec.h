@@ -87,9 +87,14 @@ struct ImageCodec {
   // Flushes the encoder and writes the container's trailer when `finish`, then frees `encoder`
   // (always: also after an error, and without finish to abandon the file).
   std::string (*video_close)(VideoEncoder* encoder, bool finish);
+  // Draws one line of `text` into `image` (linear, associated alpha), `size` pixels tall, in
+  // linear `colour` over what is there, with the left end of its baseline at (x, y), or the
+  // right end when `align_right`. `font`: a TrueType file.
+  std::string (*draw_text)(Image& image, int x, int y, const std::string& text, int size,
+                           const float* colour, bool align_right, const std::string& font);
 };
 
-inline constexpr int kImageCodecAbi = 3;
+inline constexpr int kImageCodecAbi = 4;
 inline constexpr const char* kImageCodecFile = "libskinbake_image_codec.so";
 
 // The loaded module's table (image_io.cpp loads it at the first call); throws OutputError when

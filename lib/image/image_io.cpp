@@ -242,6 +242,15 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
   return encode_and_write(path, input);
 }
 
+void draw_text(Image& image, int x, int y, const std::string& text, int size, glm::vec4 colour,
+               bool align_right) {
+  const char* env = std::getenv("SKINBAKE_FONT");
+  const std::string font =
+      env && *env ? env : "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // fonts-dejavu-core
+  const std::string why = codec().draw_text(image, x, y, text, size, &colour[0], align_right, font);
+  if (!why.empty()) throw OutputError(why);
+}
+
 WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFormat format,
                                int width, int height, int channels,
                                const std::vector<float>& values) {

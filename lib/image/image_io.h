@@ -50,6 +50,13 @@ WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFor
                                int width, int height, int channels,
                                const std::vector<float>& values);
 
+// Draws one line of `text` into `image`, `size` pixels tall, in linear `colour`, with the left
+// end of its baseline at pixel (x, y) (the right end with `align_right`). The font is DejaVu Sans
+// (Debian's fonts-dejavu-core), or the TrueType file SKINBAKE_FONT names. Throws OutputError when
+// the font cannot be loaded.
+void draw_text(Image& image, int x, int y, const std::string& text, int size, glm::vec4 colour,
+               bool align_right = false);
+
 // The largest image skinbake renders, and so reads back (per side).
 inline constexpr int kMaxImageSize = 16384;
 

@@ -7,6 +7,8 @@
 #include <memory>
 
 #include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include "image/image_codec.h"
@@ -133,8 +135,19 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
   return why;
 }
 
+std::string draw_text(Image& image, int x, int y, const std::string& text, int size,
+                      const float* colour, bool align_right, const std::string& font) {
+  OIIO::ImageSpec spec(image.width, image.height, 4, OIIO::TypeDesc::FLOAT);
+  spec.alpha_channel = 3;
+  OIIO::ImageBuf buffer(spec, image.rgba.data());  // draws in place
+  const bool ok = OIIO::ImageBufAlgo::render_text(
+      buffer, x, y, text, size, font, OIIO::cspan<float>(colour, 4),
+      align_right ? OIIO::ImageBufAlgo::TextAlignX::Right : OIIO::ImageBufAlgo::TextAlignX::Left);
+  return ok ? "" : "cannot draw text with the font " + font + ": " + or_unknown(buffer.geterror());
+}
+
 const ImageCodec kCodec{kImageCodecAbi, encode,      decode_file, decode_memory,
-                        video_open,     video_write, video_close};
+                        video_open,     video_write, video_close, draw_text};
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include "core/version.h"
 #include "image/image_writer_pool.h"
 #include "image/video_writer.h"
+#include "render/contact_sheet.h"
 #include "skin/fast_skinner.h"
 
 namespace skinbake {
@@ -110,6 +111,16 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
       throw InputError("--video needs every frame in one process: it does not go with --shard");
   } else if (options.video_only) {
     throw InputError("--video-only needs --video FILE");
+  }
+  if (!options.contact_sheet.empty()) {
+    parse_image_format(options.contact_sheet.extension().string().substr(
+        std::min<size_t>(1, options.contact_sheet.extension().string().size())));
+    if (options.sheet_frames < 1 || options.sheet_frames > 400)
+      throw InputError(fmt::format("--sheet-frames {} is outside 1 .. 400", options.sheet_frames));
+    if (options.resume || options.shard.sharded())
+      throw InputError(
+          "--contact-sheet needs every frame drawn in one process: it does not go with "
+          "--resume or --shard");
   }
   std::error_code ec;
   std::filesystem::create_directories(options.output_dir, ec);
@@ -223,6 +234,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
           ? options.encode_threads
           : static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
   ImageWriterPool writers(threads, 2 * threads, options.png_compression);
+  std::unique_ptr<ContactSheet> sheet;
+  if (!options.contact_sheet.empty())
+    sheet = std::make_unique<ContactSheet>(todo, options.sheet_frames, settings.width,
+                                           settings.height, range.fps);
   std::unique_ptr<VideoWriter> video;
   if (!options.video.empty())
     video = std::make_unique<VideoWriter>(options.video, settings.width, settings.height, range.fps,
@@ -240,6 +255,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     Image image = renderer.retrieve();
     if (options.overlay) options.overlay(image);
     if (video) video->add(image);  // in frame order, on this thread: the encoder is sequential
+    if (sheet && sheet->wants(frame)) sheet->add(frame, image);
     if (!options.video_only)
       writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
                     options.format, std::move(image), options.depth);
@@ -255,6 +271,12 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (stop_requested()) break;  // the frames in flight are dropped; the written ones kept
   }
   writers.finish();
+  std::optional<WrittenFile> sheet_file;
+  if (sheet && !stop_requested()) {
+    const std::string ext = options.contact_sheet.extension().string();
+    sheet_file = write_image(options.contact_sheet, parse_image_format(ext.substr(1)),
+                             sheet->finish(), false, options.png_compression);
+  }
   std::optional<WrittenFile> video_file;
   if (video && !stop_requested()) video_file = video->finish();  // a stopped run keeps no video
   // Each frame's size and hash, so that --resume can tell a complete frame from a broken one.
@@ -307,6 +329,13 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
                          {"frames", video->frames()},
                          {"bytes", video_file->bytes},
                          {"sha256", video_file->sha256}};
+  if (sheet_file)
+    manifest["contact_sheet"] = {{"file", options.contact_sheet.string()},
+                                 {"frames", sheet->frames()},
+                                 {"columns", sheet->columns()},
+                                 {"rows", sheet->rows()},
+                                 {"bytes", sheet_file->bytes},
+                                 {"sha256", sheet_file->sha256}};
   manifest["options"] = options.command_options;
   manifest["complete"] = signal == 0;
   if (options.shard.sharded())

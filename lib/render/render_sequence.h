@@ -38,6 +38,9 @@ struct RenderSequenceOptions {
   std::filesystem::path video;
   bool video_only = false;
   int crf = -1;
+  // A contact sheet (render/contact_sheet.h) of up to `sheet_frames` evenly spaced frames.
+  std::filesystem::path contact_sheet;
+  int sheet_frames = 16;
   GlOptions gl;
   bool rest_pose = false;  // one frame (0) of the rest pose instead of the clip's frames
   std::function<void(Image&)> overlay;  // applied to every image before it is written

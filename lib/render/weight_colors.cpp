@@ -161,24 +161,48 @@ void draw_weight_legend(Image& image, WeightMode mode, const WeightColors& color
   const int w = image.width, h = image.height;
   const int margin = std::max(2, w / 64), bar_w = std::max(4, w / 40),
             bar_h = std::max(8, h * 2 / 5);
+  const int text = std::clamp(h / 32, 9, 28);  // label height, pixels
   auto put = [&](int x, int y, glm::vec3 linear) {
     if (x < 0 || y < 0 || x >= w || y >= h) return;
     float* p = &image.rgba[(static_cast<size_t>(y) * w + x) * 4];
     p[0] = linear.r, p[1] = linear.g, p[2] = linear.b, p[3] = 1.0f;
   };
+  // White with a one-pixel dark shadow: readable on any background. Right-aligned at x.
+  auto label = [&](int x, int y_centre, const std::string& words) {
+    const int baseline = y_centre + text / 3;
+    draw_text(image, x + 1, baseline + 1, words, text, glm::vec4(0, 0, 0, 1), true);
+    draw_text(image, x, baseline, words, text, glm::vec4(1), true);
+  };
   const int x0 = w - margin - bar_w, y_bottom = h - margin - 1;
+  const bool labels = h >= 64;  // below that the labels would cover the picture
   if (mode == WeightMode::kJoint || mode == WeightMode::kCount) {
     for (int y = 0; y < bar_h; ++y) {
       float t = static_cast<float>(y) / std::max(1, bar_h - 1);
       if (mode == WeightMode::kCount) t = std::round(t * 7.0f) / 7.0f;  // eight steps
       for (int x = 0; x < bar_w; ++x) put(x0 + x, y_bottom - y, srgb_to_linear(turbo_srgb(t)));
     }
-    for (float t : {0.0f, 0.5f, 1.0f}) {
+    const int tick = std::max(2, bar_w / 2);
+    const std::vector<float> ticks = mode == WeightMode::kJoint
+                                         ? std::vector<float>{0.0f, 0.25f, 0.5f, 0.75f, 1.0f}
+                                         : std::vector<float>{0.0f, 0.5f, 1.0f};
+    for (float t : ticks) {
       const int y = y_bottom - static_cast<int>(std::lround(t * (bar_h - 1)));
-      for (int x = 1; x <= std::max(2, bar_w / 2); ++x) put(x0 - x, y, glm::vec3(1.0f));
+      for (int x = 1; x <= tick; ++x) put(x0 - x, y, glm::vec3(1.0f));
+      if (!labels) continue;
+      const std::string value = mode == WeightMode::kCount
+                                    ? std::to_string(1 + static_cast<int>(std::lround(t * 7)))
+                                    : fmt::format("{:g}", t);
+      label(x0 - tick - 3, y, value);
+    }
+    if (labels) {
+      const std::string title = mode == WeightMode::kCount ? std::string("influences")
+                                : colors.legend.contains("joint")
+                                    ? colors.legend["joint"].value("name", "")
+                                    : std::string();
+      if (!title.empty()) label(x0 + bar_w, y_bottom - bar_h - text, title);
     }
   } else if (mode == WeightMode::kDominant) {
-    const int size = bar_w;
+    const int size = std::max(bar_w, labels ? text : 0);
     int row = 0;
     for (const auto& entry : colors.legend["joints"]) {
       const glm::vec3 c = srgb_to_linear(categorical_srgb(entry["index"].get<int>()));
@@ -186,6 +210,7 @@ void draw_weight_legend(Image& image, WeightMode mode, const WeightColors& color
       if (y1 - size < margin) break;  // no more room
       for (int y = 0; y < size; ++y)
         for (int x = 0; x < size; ++x) put(x0 + x, y1 - y, c);
+      if (labels) label(x0 - 3, y1 - size / 2, entry.value("name", ""));
       ++row;
     }
   }

@@ -43,8 +43,11 @@ struct WeightColors {
 WeightColors weight_colors(const Scene& scene, int skin, int joint, WeightMode mode);
 
 // Draws the legend into the bottom-right corner of `image` (linear RGBA): for joint and count
-// modes a colour bar from 0 (bottom) to 1 / 8 (top) with white ticks at the ends and middle; for
-// dominant mode a column of swatches, one per dominating joint in index order; nothing for sum.
+// modes a colour bar from 0 (bottom) to 1 / 8 (top) with white ticks (joint: every 0.25; count:
+// ends and middle); for dominant mode a column of swatches, one per dominating joint in index
+// order; nothing for sum. Images 64 pixels tall or more also get text labels (draw_text): the
+// tick values and the joint's name, or each swatch's joint name. Throws OutputError without the
+// font.
 void draw_weight_legend(Image& image, WeightMode mode, const WeightColors& colors);
 
 }  // namespace skinbake

@@ -391,6 +391,46 @@ TEST(CliRender, PeakRssDoesNotGrowWithTheFrameCount) {
       << small.max_rss_kb << " kB vs " << large.max_rss_kb << " kB";
 }
 
+TEST(CliRender, ContactSheetIsAGridOfEvenlySpacedLabelledFrames) {
+  test::TempDir dir;
+  const std::filesystem::path sheet_path = dir / "sheet.png";
+  auto r = run_skinbake({"render", kTube, (dir / "f").string(), "--size", "64x48", "--frames",
+                         "0-9", "--contact-sheet", sheet_path.string(), "--sheet-frames", "6",
+                         "--msaa", "1", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json manifest = nlohmann::json::parse(test::read_file(dir / "f/manifest.json"));
+  // 6 of 10 frames, the first and last included; 3 x 2 tiles of 64 x 48 over 14-pixel labels.
+  EXPECT_EQ(manifest["contact_sheet"]["frames"], nlohmann::json({0, 2, 4, 5, 7, 9}));
+  const test::ReadImage sheet = test::read_image(sheet_path);
+  ASSERT_EQ(sheet.width, 3 * 64);
+  ASSERT_EQ(sheet.height, 2 * (48 + 14));
+  // Tiles at full size are the frames themselves (the frame's pixels, opaque background).
+  for (const auto& [tile, frame] : {std::pair{0, 0}, std::pair{4, 7}}) {
+    const test::ReadImage image = test::read_image(dir / fmt::format("f/frame_{:04d}.png", frame));
+    const int x0 = (tile % 3) * 64, y0 = (tile / 3) * 62;
+    float worst = 0;
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x)
+        for (int c = 0; c < 3; ++c)
+          worst = std::max(worst, std::abs(sheet.at(x0 + x, y0 + y, c) - image.at(x, y, c)));
+    EXPECT_LE(worst, 1.5f / 255) << "tile " << tile;
+  }
+  // Each label strip holds text: light pixels on the dark strip.
+  for (int tile = 0; tile < 6; ++tile) {
+    const int x0 = (tile % 3) * 64, y0 = (tile / 3) * 62 + 48;
+    int light = 0;
+    for (int y = y0; y < y0 + 14; ++y)
+      for (int x = x0; x < x0 + 64; ++x) light += sheet.at(x, y, 0) > 0.5f;
+    EXPECT_GT(light, 10) << "label of tile " << tile;
+  }
+  r = run_skinbake({"render", kTube, (dir / "f").string(), "--contact-sheet",
+                    (dir / "s.png").string(), "--resume"});
+  EXPECT_EQ(r.exit_code, 2);
+  r = run_skinbake(
+      {"render", kTube, (dir / "f").string(), "--contact-sheet", (dir / "s.gif").string()});
+  EXPECT_EQ(r.exit_code, 2);
+}
+
 TEST(CliRender, BadOptionsExitTwo) {
   test::TempDir dir;
   for (const std::vector<std::string>& bad : {std::vector<std::string>{"--size", "12"},

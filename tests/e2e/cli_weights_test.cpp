@@ -235,6 +235,40 @@ TEST(CliWeights, AnimateAndLegend) {
                 "legend top");
 }
 
+TEST(CliWeights, LegendLabelsAreDrawnBesideTheBar) {
+  test::TempDir dir;
+  const std::string tube = (test::source_dir() / "examples/tube/tube.gltf").string();
+  for (const char* legend : {"--legend", "--quiet"}) {
+    const auto r = run_skinbake({"weights", tube, (dir / legend).string(), "--joint", "spine_2",
+                                 "--size", "256x256", legend, "--quiet"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const test::ReadImage with = test::read_image(dir / "--legend/weights_0000.png");
+  const test::ReadImage without = test::read_image(dir / "--quiet/weights_0000.png");
+  // Left of the bar's ticks (bar 6 px wide at 4 px from the edge, ticks 3 px) and above it: the
+  // values 0 .. 1 and the joint's name, drawn in white over the background.
+  int label_pixels = 0, bright = 0;
+  for (int y = 256 - 4 - 102 - 24; y < 256; ++y)
+    for (int x = 256 - 4 - 6 - 3 - 40; x < 256 - 4 - 6 - 3; ++x) {
+      float diff = 0;
+      for (int c = 0; c < 3; ++c) diff += std::abs(with.at(x, y, c) - without.at(x, y, c));
+      label_pixels += diff > 0.12f;
+      bright += with.at(x, y, 0) > 0.86f && with.at(x, y, 1) > 0.86f && with.at(x, y, 2) > 0.86f;
+    }
+  EXPECT_GT(label_pixels, 100);
+  EXPECT_GT(bright, 40);
+  // Without its font a labelled legend is exit 4, naming the font; a small one needs none.
+  auto r = run_skinbake({"weights", tube, (dir / "nofont").string(), "--joint", "1", "--size",
+                         "128x128", "--legend", "--quiet"},
+                        {"SKINBAKE_FONT=/nonexistent/font.ttf"});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/font.ttf"), std::string::npos) << r.err;
+  r = run_skinbake({"weights", tube, (dir / "small").string(), "--joint", "1", "--size", "48x48",
+                    "--legend", "--quiet"},
+                   {"SKINBAKE_FONT=/nonexistent/font.ttf"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST(CliWeights, RenderWeightsPassMatchesTheWeightsCommand) {
   test::TempDir dir;
   const std::string rig = write_rig(dir / "rig.gltf");
