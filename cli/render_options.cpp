@@ -75,6 +75,15 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
                  "(FILE.png, .jpg, .tif or .exr)");
   cmd.add_option("--sheet-frames", o.sheet_frames, "With --contact-sheet: at most N frames")
       ->capture_default_str();
+  cmd.add_flag("--annotations", o.annotations,
+               "Write annotations/frame_NNNN.json: keypoints (world, camera, pixel, visibility), "
+               "camera K and R|t, 2D and 3D boxes");
+  cmd.add_option("--coco", o.coco, "Write one COCO keypoints file for the render");
+  cmd.add_option("--keypoint-joints", o.keypoint_joints,
+                 "Keypoints: joint names a,b,c in this order (default: every skin joint)");
+  cmd.add_option("--occlusion-epsilon", o.occlusion_epsilon,
+                 "A keypoint is occluded when the surface at its pixel is nearer by more than "
+                 "this, metres (default: 5 % of the animation's bounds diagonal)");
   cmd.add_option("--gl", o.gl, "GL backend: auto, egl or osmesa")->capture_default_str();
   cmd.add_option("--device", o.device, "EGL device index");
   cmd.add_flag("--quiet", o.quiet, "No progress bar");
@@ -112,6 +121,10 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
   options.crf = o.crf;
   options.contact_sheet = o.contact_sheet;
   options.sheet_frames = o.sheet_frames;
+  options.annotations = o.annotations;
+  options.coco = o.coco;
+  options.keypoint_joints = o.keypoint_joints;
+  options.occlusion_epsilon = o.occlusion_epsilon;
   options.gl = GlOptions{parse_gl_backend(o.gl), o.device};
   options.command_options = {{"clip", o.frames.clip},
                              {"fps", o.frames.fps},

@@ -19,7 +19,9 @@ struct RenderCliOptions {
   double fov = 40.0;
   int msaa = 4, device = -1, png_compression = kDefaultPngCompression;
   bool depth = false, resume = false, quiet = false, verbose = false;
-  std::string video, contact_sheet;
+  std::string video, contact_sheet, coco, keypoint_joints;
+  bool annotations = false;
+  double occlusion_epsilon = -1.0;
   bool video_only = false;
   int crf = -1, sheet_frames = 16;
 };

@@ -73,6 +73,7 @@ add_library(skinbake_lib STATIC
   render/camera.cpp
   render/renderer.cpp
   render/weight_colors.cpp
+  render/annotations.cpp
   render/contact_sheet.cpp
   render/render_sequence.cpp
   bake/bake.cpp

@@ -33,16 +33,17 @@ esac
 [ $TESTS = 1 ] && PACKAGES+=("${TEST_PACKAGES[@]}")
 
 # Test-only Python packages, in a venv of their own: usd-core (OpenUSD's Python bindings; Debian 12
-# packages no OpenUSD) reads back the USD caches that tests/e2e/cli_usd_test.cpp bakes.
+# packages no OpenUSD) reads back the USD caches that tests/e2e/cli_usd_test.cpp bakes, and
+# pycocotools (the COCO API) the keypoint files of tests/e2e/cli_annotations_test.cpp.
 VENV=${SKINBAKE_TEST_VENV:-/opt/skinbake/test-venv}
-USD_CORE=usd-core==26.11
+PYTHON_PACKAGES=(usd-core==26.11 pycocotools==2.0.8)
 install_test_venv() {
   [ $TESTS = 1 ] || return 0
-  if "$VENV/bin/python" -c "import pxr.Usd" 2>/dev/null; then return; fi
-  echo "setup: installing $USD_CORE into $VENV"
+  if "$VENV/bin/python" -c "import pxr.Usd, pycocotools.coco" 2>/dev/null; then return; fi
+  echo "setup: installing ${PYTHON_PACKAGES[*]} into $VENV"
   mkdir -p "$(dirname "$VENV")"
-  /usr/bin/python3 -m venv "$VENV"
-  "$VENV/bin/pip" install -q --disable-pip-version-check "$USD_CORE"
+  [ -x "$VENV/bin/python" ] || /usr/bin/python3 -m venv "$VENV"
+  "$VENV/bin/pip" install -q --disable-pip-version-check "${PYTHON_PACKAGES[@]}"
 }
 
 missing=()

@@ -58,7 +58,7 @@ add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp e2e/cli_shard_test.cpp e2e/cli_batch_test.cpp e2e/cli_vat_test.cpp e2e/cli_video_test.cpp)
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp e2e/cli_shard_test.cpp e2e/cli_batch_test.cpp e2e/cli_vat_test.cpp e2e/cli_video_test.cpp e2e/cli_annotations_test.cpp)
 target_link_libraries(e2e_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 add_dependencies(e2e_tests skinbake make_tube)
 gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)

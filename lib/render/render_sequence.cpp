@@ -18,6 +18,7 @@
 #include "core/version.h"
 #include "image/image_writer_pool.h"
 #include "image/video_writer.h"
+#include "render/annotations.h"
 #include "render/contact_sheet.h"
 #include "skin/fast_skinner.h"
 
@@ -112,6 +113,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   } else if (options.video_only) {
     throw InputError("--video-only needs --video FILE");
   }
+  if (!options.coco.empty() && (options.resume || options.shard.sharded()))
+    throw InputError(
+        "--coco gathers every frame of one process: it does not go with --resume or --shard "
+        "(--annotations writes a file per frame, which does)");
   if (!options.contact_sheet.empty()) {
     parse_image_format(options.contact_sheet.extension().string().substr(
         std::min<size_t>(1, options.contact_sheet.extension().string().size())));
@@ -234,6 +239,25 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
           ? options.encode_threads
           : static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
   ImageWriterPool writers(threads, 2 * threads, options.png_compression);
+  // Annotations: the keypoints and the epsilon are fixed for the run; each frame's 3D box comes
+  // from the fast CPU skinner (positions only), not a second GPU pass.
+  const bool annotate = options.annotations || !options.coco.empty();
+  std::vector<Keypoint> keypoints;
+  std::unique_ptr<CocoWriter> coco;
+  std::unique_ptr<ThreadPool> annotation_pool;
+  std::unique_ptr<FastSkinner> box_skinner;
+  const double epsilon = options.occlusion_epsilon >= 0 ? options.occlusion_epsilon
+                                                        : 0.05 * glm::length(bounds.hi - bounds.lo);
+  if (annotate) {
+    keypoints = select_keypoints(scene, options.keypoint_joints);
+    if (!options.coco.empty())
+      coco = std::make_unique<CocoWriter>(keypoints,
+                                          std::filesystem::path(scene.source).stem().string());
+    annotation_pool = std::make_unique<ThreadPool>();
+    box_skinner = std::make_unique<FastSkinner>(scene, all_meshes(scene), false, *annotation_pool);
+    if (options.annotations)
+      std::filesystem::create_directories(options.output_dir / "annotations");
+  }
   std::unique_ptr<ContactSheet> sheet;
   if (!options.contact_sheet.empty())
     sheet = std::make_unique<ContactSheet>(todo, options.sheet_frames, settings.width,
@@ -256,6 +280,24 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (options.overlay) options.overlay(image);
     if (video) video->add(image);  // in frame order, on this thread: the encoder is sequential
     if (sheet && sheet->wants(frame)) sheet->add(frame, image);
+    if (annotate) {
+      const Pose pose = pose_at(frame);
+      std::vector<FrameVertices> posed;
+      box_skinner->start({pose}, posed);
+      box_skinner->wait();
+      Bounds box;
+      for (const glm::vec3& p : posed[0].positions) box.add(glm::dvec3(p));
+      const nlohmann::json labels = annotate_frame(
+          frame, range.time(frame), scene, pose, keypoints,
+          pinhole(camera_at(frame), settings.width, settings.height), image, epsilon, box);
+      if (options.annotations) {
+        std::filesystem::path name = frame_file_name(options.pattern, frame, options.format);
+        AtomicFile file(options.output_dir / "annotations" / name.replace_extension(".json"));
+        file.write(labels.dump(2) + "\n");
+        file.commit();
+      }
+      if (coco) coco->add(labels, frame_file_name(options.pattern, frame, options.format));
+    }
     if (!options.video_only)
       writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
                     options.format, std::move(image), options.depth);
@@ -271,6 +313,11 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (stop_requested()) break;  // the frames in flight are dropped; the written ones kept
   }
   writers.finish();
+  if (coco && !stop_requested()) {
+    AtomicFile file(options.coco);
+    file.write(coco->json().dump() + "\n");
+    file.commit();
+  }
   std::optional<WrittenFile> sheet_file;
   if (sheet && !stop_requested()) {
     const std::string ext = options.contact_sheet.extension().string();
@@ -329,6 +376,13 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
                          {"frames", video->frames()},
                          {"bytes", video_file->bytes},
                          {"sha256", video_file->sha256}};
+  if (annotate)
+    manifest["annotations"] = {
+        {"folder", options.annotations ? nlohmann::json("annotations") : nlohmann::json(nullptr)},
+        {"coco",
+         options.coco.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.coco.string())},
+        {"keypoints", keypoints.size()},
+        {"occlusion_epsilon", epsilon}};
   if (sheet_file)
     manifest["contact_sheet"] = {{"file", options.contact_sheet.string()},
                                  {"frames", sheet->frames()},

@@ -41,6 +41,13 @@ struct RenderSequenceOptions {
   // A contact sheet (render/contact_sheet.h) of up to `sheet_frames` evenly spaced frames.
   std::filesystem::path contact_sheet;
   int sheet_frames = 16;
+  // Training-data labels (render/annotations.h): annotations/<pattern>.json per frame, and/or
+  // one COCO keypoints file. `keypoint_joints`: "a,b,c" or empty for every skin joint;
+  // `occlusion_epsilon` in metres, < 0: 5 % of the selection's bounds diagonal.
+  bool annotations = false;
+  std::filesystem::path coco;
+  std::string keypoint_joints;
+  double occlusion_epsilon = -1.0;
   GlOptions gl;
   bool rest_pose = false;  // one frame (0) of the rest pose instead of the clip's frames
   std::function<void(Image&)> overlay;  // applied to every image before it is written

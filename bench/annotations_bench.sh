@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The cost of render --annotations --coco against a plain render, side by side in one run
+# (issue 15's bench): CesiumMan, 30 frames at 512x512, each variant run 3 times, alternating;
+# prints the median wall times and the overhead.
+#   bench/annotations_bench.sh [BUILD_DIR]   (default build-release, from scripts/example.sh)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-release}
+skinbake=$PWD/$build/cli/skinbake
+[ -x "$skinbake" ] || bash scripts/example.sh >/dev/null
+cesium=../shared/assets/gltf/CesiumMan/CesiumMan.gltf
+[ -f "$cesium" ] || { echo "needs ../shared/assets" >&2; exit 2; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+run() {  # prints the wall time of one render with extra options "$@"
+  rm -rf "$work/out"
+  local t0 t1
+  t0=$(date +%s.%N)
+  "$skinbake" render "$cesium" "$work/out" --frames 0-29 --size 512x512 --quiet "$@" >/dev/null
+  t1=$(date +%s.%N)
+  echo "$t1 - $t0" | bc -l
+}
+plain=() labelled=()
+for _ in 1 2 3; do
+  plain+=("$(run)")
+  labelled+=("$(run --annotations --coco "$work/coco.json")")
+done
+median() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
+p=$(median "${plain[@]}") a=$(median "${labelled[@]}")
+echo "machine: $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg)"
+printf 'plain render %.2f s | with --annotations --coco %.2f s | overhead %.1f %%\n' \
+  "$p" "$a" "$(echo "($a - $p) / $p * 100" | bc -l)"
