@@ -46,10 +46,13 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
   cmd.add_option("--format", o.format, "png, exr, tif or jpg")->capture_default_str();
   cmd.add_option("--pattern", o.pattern, "File name pattern, printf-style frame number")
       ->capture_default_str();
-  cmd.add_option(
-         "--camera", o.camera,
-         "auto, front, back, left, right, top, three-quarter, or a node name to look through")
+  cmd.add_option("--camera", o.camera,
+                 "auto, front, back, left, right, top, three-quarter, orbit:DEG_PER_S[,ELEVATION] "
+                 "(a turntable), or a node name to look through")
       ->capture_default_str();
+  cmd.add_option("--camera-jitter", o.camera_jitter,
+                 "SEED[,POS_SIGMA,ANGLE_SIGMA]: deterministic per-frame camera jitter (position "
+                 "as a fraction of the distance, default 0.02; angle in degrees, default 1)");
   cmd.add_option("--fov", o.fov, "Vertical field of view, degrees")->capture_default_str();
   cmd.add_option("--background", o.background, "R,G,B[,A] (sRGB, 0..1) or transparent")
       ->capture_default_str();
@@ -108,6 +111,9 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
   options.format = parse_image_format(o.format);
   options.pattern = o.pattern;
   options.camera = o.camera;
+  options.camera_jitter = o.camera_jitter;
+  parse_orbit(o.camera);  // malformed: exit 2 before the asset loads
+  parse_jitter(o.camera_jitter);
   if (!(o.fov > 1.0 && o.fov < 179.0))
     throw InputError(fmt::format("--fov {} is outside 1..179 degrees", o.fov));
   options.fov = o.fov;

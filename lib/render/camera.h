@@ -1,6 +1,8 @@
 // The render camera: a perspective look-at camera that frames a bounding box from a named view.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -30,5 +32,30 @@ Camera frame_bounds(const Bounds& bounds, const std::string& view, double fov_y,
 
 // Whether `name` is one of the views frame_bounds() knows.
 bool is_named_view(const std::string& name);
+
+// A turntable: `--camera orbit:DEG_PER_S[,ELEVATION]` (degrees per second of clip time; elevation
+// in degrees above the horizon, default 15). Starts at the front (+Z) and turns counter-clockwise
+// seen from above for a positive rate.
+struct Orbit {
+  double degrees_per_second = 0, elevation = 15.0;
+};
+// The orbit `spec` describes, or nullopt when it does not start with "orbit:"; throws
+// InputError when it does but is malformed.
+std::optional<Orbit> parse_orbit(const std::string& spec);
+// The orbit's camera at `time` seconds: around the bounds' centre at frame_bounds()'s distance,
+// so the auto framing holds at every angle.
+Camera orbit_camera(const Bounds& bounds, const Orbit& orbit, double time, double fov_y,
+                    double aspect);
+
+// Deterministic per-frame camera jitter for datasets: `--camera-jitter SEED[,POS,ANGLE]`, POS the
+// standard deviation of the position offset as a fraction of the camera's distance (default
+// 0.02), ANGLE that of the view direction's turn in degrees (default 1). Same seed and frame, same
+// camera.
+struct Jitter {
+  std::uint64_t seed = 0;
+  double position_sigma = 0.02, angle_sigma = 1.0;
+};
+std::optional<Jitter> parse_jitter(const std::string& spec);  // "" -> nullopt; throws InputError
+Camera jitter_camera(const Camera& camera, const Jitter& jitter, int frame);
 
 }  // namespace skinbake

@@ -179,13 +179,16 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   const double aspect = static_cast<double>(settings.width) / settings.height;
   // A named view frames the bounds once; a node name follows that node (it may be animated),
   // looking down its local -Z with its local +Y up, as glTF and COLLADA cameras do.
+  const std::optional<Orbit> orbit = parse_orbit(options.camera);
+  const std::optional<Jitter> jitter = parse_jitter(options.camera_jitter);
+  const bool named = is_named_view(options.camera) || orbit;
   int camera_node = -1;
-  for (size_t n = 0; n < scene.nodes.size() && !is_named_view(options.camera); ++n)
+  for (size_t n = 0; n < scene.nodes.size() && !named; ++n)
     if (scene.nodes[n].name == options.camera) camera_node = static_cast<int>(n);
-  if (!is_named_view(options.camera) && camera_node < 0)
+  if (!named && camera_node < 0)
     throw InputError(
         fmt::format("{}: --camera '{}' is neither a view (auto, front, back, left, right, top, "
-                    "three-quarter) nor a node of the asset",
+                    "three-quarter, orbit:DEG_PER_S[,ELEVATION]) nor a node of the asset",
                     scene.source, options.camera));
   // A camera of the asset on that node brings its field of view.
   double fov = options.fov;
@@ -194,8 +197,9 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   report.camera =
       frame_bounds(bounds, is_named_view(options.camera) ? options.camera : "auto", fov, aspect);
   const Camera framing = report.camera;  // the node camera starts from it (field of view)
-  auto camera_at = [&](int frame) {
-    if (camera_node < 0) return report.camera;
+  auto placed_at = [&](int frame) {
+    if (orbit) return orbit_camera(bounds, *orbit, range.time(frame), fov, aspect);
+    if (camera_node < 0) return framing;
     const glm::dmat4 world = global_matrices(scene, pose_at(frame))[camera_node];
     Camera camera = framing;
     camera.position = glm::dvec3(world[3]);
@@ -206,8 +210,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     camera.far = reach;
     return camera;
   };
-
-  if (camera_node >= 0) report.camera = camera_at(range.first);  // what the manifest records
+  auto camera_at = [&](int frame) {
+    return jitter ? jitter_camera(placed_at(frame), *jitter, frame) : placed_at(frame);
+  };
+  report.camera = camera_at(range.first);  // what the manifest records
   const std::filesystem::path manifest_path =
       options.output_dir / manifest_file_name(options.shard);
 

@@ -24,7 +24,8 @@ struct RenderSequenceOptions {
   RenderSettings settings;
   ImageFormat format = ImageFormat::kPng;
   std::string pattern = "frame_%04d";  // printf-style %d / %0Nd for the frame number
-  std::string camera = "auto";         // a view (camera.h) or the name of a node to look through
+  std::string camera = "auto";         // a view or orbit:... (camera.h), or a node to look through
+  std::string camera_jitter;           // camera.h parse_jitter(); empty: none
   double fov = 40.0;                   // vertical, degrees
   bool depth = false;                  // EXR: add a Z channel
   int png_compression = kDefaultPngCompression;  // zlib level 0-9

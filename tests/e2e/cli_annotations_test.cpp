@@ -166,5 +166,60 @@ TEST(CliAnnotations, VisibilityIsOccludedBehindTheMeshAndZeroOffScreen) {
   EXPECT_EQ(sel.exit_code, 2);
 }
 
+// The camera centre of an annotation file: C = -R^T t (OpenCV's R|t).
+glm::dvec3 camera_centre(const json& labels) {
+  const json& cv = labels["camera"]["world_to_camera_opencv"];
+  glm::dvec3 c(0.0);
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col)
+      c[col] -= cv["R"][row][col].get<double>() * cv["t"][row].get<double>();
+  return c;
+}
+
+TEST(CliAnnotations, OrbitTurnsAtItsRateAndJitterIsDeterministicPerSeed) {
+  test::TempDir dir;
+  auto render = [&](const std::string& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"render",   kTube, (dir / out).string(), "--size", "32x32",
+                                     "--frames", "0-9", "--annotations",      "--quiet"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_skinbake(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  };
+  auto labels = [&](const std::string& out, int frame) {
+    return read_json(dir / fmt::format("{}/annotations/frame_{:04d}.json", out, frame));
+  };
+  // 90 degrees a second at 30 fps: 3 degrees a frame, 10 degrees above the horizon.
+  render("orbit", {"--camera", "orbit:90,10"});
+  const json manifest = read_json(dir / "orbit/manifest.json");
+  const glm::dvec3 target(manifest["camera"]["target"][0], manifest["camera"]["target"][1],
+                          manifest["camera"]["target"][2]);
+  for (int frame = 0; frame <= 9; ++frame) {
+    const glm::dvec3 d = camera_centre(labels("orbit", frame)) - target;
+    const double azimuth = glm::degrees(std::atan2(d.x, d.z));
+    const double elevation = glm::degrees(std::asin(d.y / glm::length(d)));
+    EXPECT_NEAR(azimuth, 3.0 * frame, 1e-6) << frame;
+    EXPECT_NEAR(elevation, 10.0, 1e-6) << frame;
+  }
+  // Jitter: the same seed gives the same cameras, another seed others; offsets near sigma.
+  render("a", {"--camera", "front", "--camera-jitter", "7,0.05,2"});
+  render("b", {"--camera", "front", "--camera-jitter", "7,0.05,2"});
+  render("c", {"--camera", "front", "--camera-jitter", "8,0.05,2"});
+  render("still", {"--camera", "front"});
+  double spread = 0;
+  for (int frame = 0; frame <= 9; ++frame) {
+    EXPECT_EQ(labels("a", frame)["camera"], labels("b", frame)["camera"]) << frame;
+    EXPECT_NE(labels("a", frame)["camera"], labels("c", frame)["camera"]) << frame;
+    const glm::dvec3 still = camera_centre(labels("still", frame));
+    spread += glm::length(camera_centre(labels("a", frame)) - still) / glm::length(still - target);
+  }
+  // |offset| / distance for a 3D normal of sigma 0.05 averages 0.05 * 1.6.
+  EXPECT_GT(spread / 10, 0.02);
+  EXPECT_LT(spread / 10, 0.2);
+  EXPECT_EQ(
+      run_skinbake({"render", kTube, (dir / "x").string(), "--camera", "orbit:fast"}).exit_code, 2);
+  EXPECT_EQ(
+      run_skinbake({"render", kTube, (dir / "x").string(), "--camera-jitter", "-1"}).exit_code, 2);
+}
+
 }  // namespace
 }  // namespace skinbake
