@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The cost of render --annotations --coco against a plain render, side by side in one run
-# (issue 15's bench): CesiumMan, 30 frames at 512x512, each variant run 3 times, alternating;
-# prints the median wall times and the overhead.
+# The cost of render --annotations --coco, and of those plus every render pass, against a plain
+# render, side by side in one run (issue 15's bench: at most 30 %): CesiumMan, 30 frames at
+# 512x512, each variant run 5 times, alternating; prints the median wall times and overheads.
 #   bench/annotations_bench.sh [BUILD_DIR]   (default build-release, from scripts/example.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,13 +20,14 @@ run() {  # prints the wall time of one render with extra options "$@"
   t1=$(date +%s.%N)
   echo "$t1 - $t0" | bc -l
 }
-plain=() labelled=()
-for _ in 1 2 3; do
+plain=() labelled=() passes=()
+for _ in 1 2 3 4 5; do
   plain+=("$(run)")
   labelled+=("$(run --annotations --coco "$work/coco.json")")
+  passes+=("$(run --annotations --coco "$work/coco.json" --passes depth,normal,joint,mesh,uv)")
 done
-median() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
-p=$(median "${plain[@]}") a=$(median "${labelled[@]}")
+median() { printf '%s\n' "$@" | sort -g | sed -n 3p; }
+p=$(median "${plain[@]}") a=$(median "${labelled[@]}") q=$(median "${passes[@]}")
 echo "machine: $(nproc) cores, load $(cut -d' ' -f1 /proc/loadavg)"
-printf 'plain render %.2f s | with --annotations --coco %.2f s | overhead %.1f %%\n' \
-  "$p" "$a" "$(echo "($a - $p) / $p * 100" | bc -l)"
+printf 'plain render %.2f s | --annotations --coco %.2f s (+%.1f %%) | and all 5 passes %.2f s (+%.1f %%)\n' \
+  "$p" "$a" "$(echo "($a - $p) / $p * 100" | bc -l)" "$q" "$(echo "($q - $p) / $p * 100" | bc -l)"

@@ -50,6 +50,10 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
                  "auto, front, back, left, right, top, three-quarter, orbit:DEG_PER_S[,ELEVATION] "
                  "(a turntable), or a node name to look through")
       ->capture_default_str();
+  cmd.add_option("--cameras", o.cameras,
+                 "FILE.json of named cameras (view, or position/target/up/fov): each frame is "
+                 "skinned once and drawn from every camera into OUTDIR/<name>/")
+      ->excludes(cmd.get_option("--camera"));
   cmd.add_option("--camera-jitter", o.camera_jitter,
                  "SEED[,POS_SIGMA,ANGLE_SIGMA]: deterministic per-frame camera jitter (position "
                  "as a fraction of the distance, default 0.02; angle in degrees, default 1)");
@@ -87,6 +91,9 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
   cmd.add_option("--occlusion-epsilon", o.occlusion_epsilon,
                  "A keypoint is occluded when the surface at its pixel is nearer by more than "
                  "this, metres (default: 5 % of the animation's bounds diagonal)");
+  cmd.add_option("--passes", o.passes,
+                 "Also write render passes of the same draw beside each frame: depth, normal, "
+                 "uv (float EXR), joint, mesh (16-bit id PNG), comma-separated");
   cmd.add_option("--gl", o.gl, "GL backend: auto, egl or osmesa")->capture_default_str();
   cmd.add_option("--device", o.device, "EGL device index");
   cmd.add_flag("--quiet", o.quiet, "No progress bar");
@@ -112,6 +119,8 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
   options.pattern = o.pattern;
   options.camera = o.camera;
   options.camera_jitter = o.camera_jitter;
+  if (!o.cameras.empty()) options.cameras = read_camera_rig(o.cameras);
+  options.settings.passes = parse_passes(o.passes);
   parse_orbit(o.camera);  // malformed: exit 2 before the asset loads
   parse_jitter(o.camera_jitter);
   if (!(o.fov > 1.0 && o.fov < 179.0))
@@ -148,6 +157,8 @@ RenderSequenceOptions to_sequence_options(const RenderCliOptions& o) {
                              {"png_compression", o.png_compression},
                              {"gl", o.gl},
                              {"device", o.device}};
+  if (!o.passes.empty()) options.command_options["passes"] = o.passes;
+  if (!o.cameras.empty()) options.command_options["cameras"] = o.cameras;
   return options;
 }
 
@@ -178,9 +189,18 @@ int run_render(const Scene& scene, const RenderCliOptions& cli, RenderSequenceOp
     std::cerr << fmt::format(
         "skinbake: camera at ({:.3f}, {:.3f}, {:.3f}) looking at ({:.3f}, {:.3f}, {:.3f})\n",
         c.position.x, c.position.y, c.position.z, c.target.x, c.target.y, c.target.z);
+    std::cerr << fmt::format("skinbake: {} GPU skinning passes for {} frames drawn\n",
+                             report.skinning_passes, report.rendered);
   }
-  std::cout << fmt::format("{}: {} frames rendered, {} skipped\n", cli.output, report.rendered,
-                           report.skipped);
+  if (options.cameras.size() > 1)
+    std::cout << fmt::format(
+        "{}: {} frames rendered from {} cameras ({} skinning passes), {} "
+        "skipped\n",
+        cli.output, report.rendered, options.cameras.size(), report.skinning_passes,
+        report.skipped);
+  else
+    std::cout << fmt::format("{}: {} frames rendered, {} skipped\n", cli.output, report.rendered,
+                             report.skipped);
   return 0;
 }
 

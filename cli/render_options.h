@@ -19,7 +19,7 @@ struct RenderCliOptions {
   double fov = 40.0;
   int msaa = 4, device = -1, png_compression = kDefaultPngCompression;
   bool depth = false, resume = false, quiet = false, verbose = false;
-  std::string video, contact_sheet, coco, keypoint_joints, camera_jitter;
+  std::string video, contact_sheet, coco, keypoint_joints, camera_jitter, passes, cameras;
   bool annotations = false;
   double occlusion_epsilon = -1.0;
   bool video_only = false;

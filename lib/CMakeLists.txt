@@ -11,7 +11,7 @@ target_compile_options(skinbake_glad PRIVATE -w)
 set_target_properties(skinbake_glad PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # shaders/ embedded as string literals; regenerated when a shader changes.
-file(GLOB SKINBAKE_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.vert
+file(GLOB SKINBAKE_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.geom
      ${PROJECT_SOURCE_DIR}/shaders/*.frag)
 string(REPLACE ";" "," SKINBAKE_SHADER_LIST "${SKINBAKE_SHADERS}")
 add_custom_command(
@@ -71,9 +71,11 @@ add_library(skinbake_lib STATIC
   image/video_writer.cpp
   image/image_writer_pool.cpp
   render/camera.cpp
+  render/camera_rig.cpp
   render/renderer.cpp
   render/weight_colors.cpp
   render/annotations.cpp
+  render/passes.cpp
   render/contact_sheet.cpp
   render/render_sequence.cpp
   bake/bake.cpp

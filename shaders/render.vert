@@ -1,6 +1,8 @@
 #version 330 core
 // Draws vertices that bake_skin.vert has already skinned into world space (transform feedback
 // output, so the render path and the bake path share one skinning pass and one skinning source).
+// With SKINBAKE_PASSES (render --passes) it also hands each vertex's strongest joints and its
+// world normal to render.geom.
 in vec3 a_world_position;
 in vec3 a_world_normal;
 in vec2 a_uv;
@@ -9,18 +11,35 @@ in vec4 a_color;
 uniform mat4 u_view_projection;
 uniform mat4 u_view;
 
-out vec3 v_view_position;
-out vec3 v_view_normal;
-out vec2 v_uv;
-out vec4 v_color;
-out float v_depth;
+out Varyings {
+  vec3 view_position;
+  vec3 view_normal;
+  vec2 uv;
+  vec4 color;
+  float depth;
+} vs_out;
+
+#ifdef SKINBAKE_PASSES
+in uvec4 a_joint_ids;  // passes.h VertexJoints
+in vec4 a_joint_weights;
+out PassVertex {
+  flat uvec4 ids;
+  vec4 weights;
+  vec3 world_normal;
+} vs_pass;
+#endif
 
 void main() {
   vec4 view_position = u_view * vec4(a_world_position, 1.0);
-  v_view_position = view_position.xyz;
-  v_view_normal = mat3(u_view) * a_world_normal;  // the view matrix is rigid
-  v_uv = a_uv;
-  v_color = a_color;
-  v_depth = -view_position.z;
+  vs_out.view_position = view_position.xyz;
+  vs_out.view_normal = mat3(u_view) * a_world_normal;  // the view matrix is rigid
+  vs_out.uv = a_uv;
+  vs_out.color = a_color;
+  vs_out.depth = -view_position.z;
+#ifdef SKINBAKE_PASSES
+  vs_pass.ids = a_joint_ids;
+  vs_pass.weights = a_joint_weights;
+  vs_pass.world_normal = a_world_normal;
+#endif
   gl_Position = u_view_projection * vec4(a_world_position, 1.0);
 }

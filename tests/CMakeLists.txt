@@ -6,7 +6,7 @@ set(SKINBAKE_TEST_VENV "/opt/skinbake/test-venv" CACHE PATH
 set(SKINBAKE_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
     "Third-party test assets (tests that need them skip when the folder is absent)")
 
-add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp support/morph_assets.cpp)
+add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp support/morph_assets.cpp support/weights_rig.cpp)
 target_include_directories(skinbake_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(peak_rss support/peak_rss.cpp)
 add_dependencies(skinbake_test_support peak_rss)
@@ -58,7 +58,7 @@ add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp e2e/cli_shard_test.cpp e2e/cli_batch_test.cpp e2e/cli_vat_test.cpp e2e/cli_video_test.cpp e2e/cli_annotations_test.cpp)
+add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp e2e/cli_shard_test.cpp e2e/cli_batch_test.cpp e2e/cli_vat_test.cpp e2e/cli_video_test.cpp e2e/cli_annotations_test.cpp e2e/cli_passes_test.cpp e2e/cli_cameras_test.cpp)
 target_link_libraries(e2e_tests PRIVATE skinbake_test_support skinbake_tinygltf)
 add_dependencies(e2e_tests skinbake make_tube)
 gtest_discover_tests(e2e_tests DISCOVERY_TIMEOUT 60)

@@ -129,14 +129,7 @@ BakeReport skin_frames(const Scene& scene, const BakeOptions& options,
                        const std::function<void(int, int)>& progress) {
   const FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
   const std::vector<int> meshes = select_meshes(scene, options.include_rigid);
-  const Chunk chunk = shard_chunk(selection.range.count(), options.shard);
-  if (chunk.count == 0)
-    throw InputError(fmt::format("--shard {}/{}: the selection has only {} frames",
-                                 options.shard.index, options.shard.count,
-                                 selection.range.count()));
-  FrameRange range = selection.range;  // this process's frames
-  range.first = selection.range.first + chunk.first;
-  range.last = range.first + chunk.count - 1;
+  const FrameRange range = shard_range(selection.range, options.shard);  // this process's frames
 
   BakeReport report;
   report.selection = selection;
@@ -149,8 +142,8 @@ BakeReport skin_frames(const Scene& scene, const BakeOptions& options,
   const std::vector<glm::dmat4> rest_globals = global_matrices(scene, rest_pose(scene));
   for (int m : meshes) {
     const Mesh& mesh = scene.meshes[m];
-    CacheLayout::MeshPart part{mesh.name,   layout.vertices, mesh.positions.size(),
-                               mesh.indices, mesh.uv0,       m};
+    CacheLayout::MeshPart part{mesh.name,    layout.vertices, mesh.positions.size(),
+                               mesh.indices, mesh.uv0,        m};
     const glm::dmat4 world = mesh.node >= 0 ? rest_globals[mesh.node] : glm::dmat4(1.0);
     space.ranges.emplace_back(layout.vertices, mesh.positions.size());
     space.inverse.push_back(glm::inverse(world));

@@ -32,6 +32,7 @@ struct EncodeInput {
   // or alpha convention, from `floats` (EXR: float32 or half) or `words` (16-bit PNG).
   enum class Data { kNone, kHalf, kFloat, kUint16 } data = Data::kNone;
   const std::uint16_t* words = nullptr;
+  std::vector<std::string> channel_names = {};  // data only; empty: OpenImageIO's defaults
 };
 
 // What a decoder declares before any pixel is allocated.
@@ -94,7 +95,7 @@ struct ImageCodec {
                            const float* colour, bool align_right, const std::string& font);
 };
 
-inline constexpr int kImageCodecAbi = 4;
+inline constexpr int kImageCodecAbi = 5;
 inline constexpr const char* kImageCodecFile = "libskinbake_image_codec.so";
 
 // The loaded module's table (image_io.cpp loads it at the first call); throws OutputError when

@@ -253,7 +253,8 @@ void draw_text(Image& image, int x, int y, const std::string& text, int size, gl
 
 WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFormat format,
                                int width, int height, int channels,
-                               const std::vector<float>& values) {
+                               const std::vector<float>& values,
+                               const std::vector<std::string>& channel_names) {
   using Data = EncodeInput::Data;
   EncodeInput input{format == DataTextureFormat::kPng16 ? ImageFormat::kPng : ImageFormat::kExr,
                     width,
@@ -274,6 +275,15 @@ WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFor
     input.words = words.data();
     input.floats = nullptr;
   }
+  input.channel_names = channel_names;
+  return encode_and_write(path, input);
+}
+
+WrittenFile write_id_image(const std::filesystem::path& path, int width, int height,
+                           const std::vector<std::uint16_t>& ids, int png_compression) {
+  EncodeInput input{ImageFormat::kPng, width, height, 1, nullptr, nullptr, png_compression};
+  input.data = EncodeInput::Data::kUint16;
+  input.words = ids.data();
   return encode_and_write(path, input);
 }
 

@@ -43,12 +43,20 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
 // (rounded to 0..65535).
 enum class DataTextureFormat { kExrHalf, kExrFloat, kPng16 };
 
-// Writes a data texture (vertex animation textures): `values` holds width * height * channels
-// (3 or 4) samples, rows top to bottom, stored with no colour space. Atomic, like write_image.
+// Writes a data texture (vertex animation textures, render passes): `values` holds width *
+// height * channels (1 to 4) samples, rows top to bottom, stored with no colour space;
+// `channel_names` (EXR) one per channel, or empty for OpenImageIO's. Atomic, like write_image.
 // Throws OutputError.
 WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFormat format,
                                int width, int height, int channels,
-                               const std::vector<float>& values);
+                               const std::vector<float>& values,
+                               const std::vector<std::string>& channel_names = {});
+
+// Writes one 16-bit grey PNG of `ids` (width * height, rows top to bottom) as they are: ID
+// passes, where every value is a label and none is a colour. Atomic. Throws OutputError.
+WrittenFile write_id_image(const std::filesystem::path& path, int width, int height,
+                           const std::vector<std::uint16_t>& ids,
+                           int png_compression = kDefaultPngCompression);
 
 // Draws one line of `text` into `image`, `size` pixels tall, in linear `colour`, with the left
 // end of its baseline at pixel (x, y) (the right end with `align_right`). The font is DejaVu Sans

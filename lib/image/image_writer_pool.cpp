@@ -1,5 +1,7 @@
 #include "image/image_writer_pool.h"
 
+#include <memory>
+
 namespace skinbake {
 
 ImageWriterPool::ImageWriterPool(int threads, int max_queued, int png_compression)
@@ -26,10 +28,18 @@ void ImageWriterPool::rethrow_locked(std::unique_lock<std::mutex>&) {
 
 void ImageWriterPool::write(std::filesystem::path path, ImageFormat format, Image image,
                             bool with_depth) {
+  const int level = png_compression_;
+  auto shared = std::make_shared<Image>(std::move(image));
+  write(path, [path, format, shared, with_depth, level] {
+    return write_image(path, format, *shared, with_depth, level);
+  });
+}
+
+void ImageWriterPool::write(std::filesystem::path path, std::function<WrittenFile()> task) {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [&] { return queue_.size() < max_queued_ || error_; });
   rethrow_locked(lock);
-  queue_.push_back(Job{std::move(path), format, std::move(image), with_depth});
+  queue_.push_back(Job{std::move(path), std::move(task)});
   changed_.notify_all();
 }
 
@@ -54,7 +64,8 @@ void ImageWriterPool::work() {
     std::exception_ptr error;
     WrittenFile file;
     try {
-      file = write_image(job.path, job.format, job.image, job.with_depth, png_compression_);
+      file = job.task();
+      job.task = nullptr;  // frees the pixels before the next job
     } catch (...) {
       error = std::current_exception();
     }

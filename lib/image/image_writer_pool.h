@@ -7,6 +7,7 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -26,6 +27,9 @@ class ImageWriterPool {
 
   // Queues write_image(path, format, image, with_depth).
   void write(std::filesystem::path path, ImageFormat format, Image image, bool with_depth);
+  // Queues any writer of the file `path` (render passes: image_io.h write_data_texture,
+  // write_id_image); `task` owns what it writes.
+  void write(std::filesystem::path path, std::function<WrittenFile()> task);
   // Waits until every queued image is written; rethrows the first error.
   void finish();
   // What each finished write put on disk, by path (complete after finish()).
@@ -37,9 +41,7 @@ class ImageWriterPool {
  private:
   struct Job {
     std::filesystem::path path;
-    ImageFormat format;
-    Image image;
-    bool with_depth;
+    std::function<WrittenFile()> task;
   };
   void work();
   void rethrow_locked(std::unique_lock<std::mutex>& lock);

@@ -60,6 +60,14 @@ std::string decode_memory(const std::string& name, const unsigned char* bytes, s
   return {};
 }
 
+// OpenImageIO's EXR writer stamps the wall-clock time as DateTime (OpenEXR's capDate) unless
+// one is given: a fixed one keeps the promise that the same pixels give the same bytes (merged
+// shards, --cameras and --resume checks compare files byte for byte).
+void set_exr_attributes(OIIO::ImageSpec& spec) {
+  spec.attribute("compression", "zip");
+  spec.attribute("DateTime", "1970:01:01 00:00:00");
+}
+
 std::string encode(const std::string& name, const EncodeInput& input, const std::string& scratch,
                    std::vector<unsigned char>& encoded) {
   auto out = OIIO::ImageOutput::create(name);
@@ -79,7 +87,8 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
                                                              : OIIO::TypeDesc::HALF;
     OIIO::ImageSpec spec(input.width, input.height, input.channels, type);
     spec.alpha_channel = -1;
-    if (exr) spec.attribute("compression", "zip");
+    if (!input.channel_names.empty()) spec.channelnames = input.channel_names;
+    if (exr) set_exr_attributes(spec);
     if (input.format == ImageFormat::kPng) {
       spec.attribute("png:compressionLevel", input.png_compression);
       spec.attribute("png:filter", 0x20);
@@ -101,7 +110,7 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
       spec.channelnames.push_back("Z");
       spec.z_channel = 4;
     }
-    spec.attribute("compression", "zip");
+    set_exr_attributes(spec);
   } else {
     spec.attribute("oiio:ColorSpace", "sRGB");
     // The samples come with straight alpha (image_io.cpp undoes the association in linear light);

@@ -14,6 +14,7 @@
 #include "cache/cache_writer.h"
 #include "core/error.h"
 #include "jobs/shard.h"
+#include "render/frame_files.h"
 
 namespace skinbake {
 namespace {
@@ -180,18 +181,18 @@ MergeReport merge_frames(const fs::path& folder, const std::vector<fs::path>& in
                                      part.manifest_path.string(), expected, part.shard.index,
                                      part.shard.count));
       // The images live beside the merged manifest; each must be there, at its recorded size.
-      for (const char* key : {"file", "second_pass_file"}) {
-        if (!frame.contains(key)) continue;
-        const std::string bytes_key = std::string(key) == "file" ? "bytes" : "second_pass_bytes";
-        const fs::path file = folder / frame[key].get<std::string>();
-        std::error_code ec;
-        const auto size = fs::file_size(file, ec);
-        if (ec || !frame.contains(bytes_key) || frame[bytes_key] != size)
-          throw InputError(
-              fmt::format("{}: frame {} of shard {} is missing or changed since it "
-                          "was rendered",
-                          file.string(), expected, part.shard.index));
-      }
+      for_each_frame_file(
+          frame, [&](const json& entry, const char* key, const char* bytes_key, const char*) {
+            if (!entry.contains(key)) return;
+            const fs::path file = folder / entry[key].get<std::string>();
+            std::error_code ec;
+            const auto size = fs::file_size(file, ec);
+            if (ec || !entry.contains(bytes_key) || entry[bytes_key] != size)
+              throw InputError(
+                  fmt::format("{}: frame {} of shard {} is missing or changed since it "
+                              "was rendered",
+                              file.string(), expected, part.shard.index));
+          });
       frames.push_back(frame);
     }
   }

@@ -112,6 +112,17 @@ Chunk shard_chunk(int total, const Shard& shard) {
                base + (shard.index < longer ? 1 : 0)};
 }
 
+FrameRange shard_range(const FrameRange& range, const Shard& shard) {
+  const Chunk chunk = shard_chunk(range.count(), shard);
+  if (chunk.count == 0)
+    throw InputError(fmt::format("--shard {}/{}: the selection has only {} frames", shard.index,
+                                 shard.count, range.count()));
+  FrameRange part = range;
+  part.first = range.first + chunk.first;
+  part.last = part.first + chunk.count - 1;
+  return part;
+}
+
 std::string shard_tag(const Shard& shard) {
   return fmt::format("shard-{}-of-{}", shard.index, shard.count);
 }

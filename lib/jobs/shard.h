@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include "anim/frame_range.h"
+
 namespace skinbake {
 
 struct Shard {
@@ -33,6 +35,10 @@ struct Chunk {
   int first = 0, count = 0;
 };
 Chunk shard_chunk(int total, const Shard& shard);
+
+// The frames of `range` that `shard` does (its chunk of them). Throws InputError naming the
+// shard when the range has fewer frames than there are shards.
+FrameRange shard_range(const FrameRange& range, const Shard& shard);
 
 // "shard-K-of-N", the tag in shard file names.
 std::string shard_tag(const Shard& shard);

@@ -1,49 +1,133 @@
 #include "render/annotations.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "render/passes.h"
 
 namespace skinbake {
 
-std::vector<Keypoint> select_keypoints(const Scene& scene, const std::string& names) {
+namespace {
+
+// The node of the skin joint called `name`, or -1.
+int find_joint_node(const Scene& scene, const std::string& name) {
+  for (const Skin& skin : scene.skins)
+    for (int node : skin.joints)
+      if (scene.nodes[node].name == name) return node;
+  return -1;
+}
+
+// A keypoint mapping file (README "Annotations").
+std::vector<Keypoint> read_keypoint_map(const Scene& scene, const std::filesystem::path& path,
+                                        std::vector<std::array<int, 2>>& skeleton,
+                                        Diagnostics& diagnostics) {
+  std::ifstream in(path);
+  if (!in) throw InputError(fmt::format("{}: cannot be opened", path.string()));
+  const nlohmann::json map = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (map.is_discarded()) throw InputError(fmt::format("{}: is not JSON", path.string()));
+  if (!map.is_object() || !map.contains("keypoints") || !map["keypoints"].is_array() ||
+      map["keypoints"].empty())
+    throw InputError(fmt::format("{}: has no \"keypoints\" list", path.string()));
+  std::vector<std::string> prefixes = {""};
+  if (map.contains("joint_prefixes")) {
+    if (!map["joint_prefixes"].is_array())
+      throw InputError(fmt::format("{}: \"joint_prefixes\" is not a list", path.string()));
+    prefixes.clear();
+    for (const nlohmann::json& p : map["joint_prefixes"]) {
+      if (!p.is_string())
+        throw InputError(fmt::format("{}: \"joint_prefixes\" holds a non-string", path.string()));
+      prefixes.push_back(p.get<std::string>());
+    }
+  }
   std::vector<Keypoint> keypoints;
-  std::map<int, int> index_of_node;
-  auto add = [&](int node) {
-    if (index_of_node.count(node)) return;
-    index_of_node[node] = static_cast<int>(keypoints.size());
-    keypoints.push_back(Keypoint{node, scene.nodes[node].name, -1});
-  };
-  if (names.empty()) {
-    for (const Skin& skin : scene.skins)
-      for (int node : skin.joints) add(node);
+  std::vector<std::string> missing;
+  for (size_t i = 0; i < map["keypoints"].size(); ++i) {
+    const nlohmann::json& entry = map["keypoints"][i];
+    if (!entry.is_object() || !entry.contains("name") || !entry["name"].is_string() ||
+        !entry.contains("joint") || !(entry["joint"].is_string() || entry["joint"].is_null()))
+      throw InputError(
+          fmt::format("{}: keypoints[{}] is not {{\"name\": ..., \"joint\": "
+                      "name or null}}",
+                      path.string(), i));
+    Keypoint k{-1, entry["name"].get<std::string>()};
+    if (entry["joint"].is_string()) {
+      for (const std::string& prefix : prefixes)
+        if (k.node < 0) k.node = find_joint_node(scene, prefix + entry["joint"].get<std::string>());
+      if (k.node < 0) missing.push_back(k.name + " (" + entry["joint"].get<std::string>() + ")");
+    }
+    keypoints.push_back(k);
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (const std::string& m : missing) list += (list.empty() ? "" : ", ") + m;
+    diagnostics.warn(
+        fmt::format("{}: {} has no joint for keypoints {}; they are labelled "
+                    "visibility 0",
+                    path.string(), scene.source, list));
+  }
+  if (map.contains("skeleton")) {
+    const nlohmann::json& pairs = map["skeleton"];
+    const int n = static_cast<int>(keypoints.size());
+    for (size_t i = 0; pairs.is_array() && i < pairs.size(); ++i) {
+      const nlohmann::json& pair = pairs[i];
+      if (!pair.is_array() || pair.size() != 2 || !pair[0].is_number_integer() ||
+          !pair[1].is_number_integer() || pair[0].get<int>() < 1 || pair[0].get<int>() > n ||
+          pair[1].get<int>() < 1 || pair[1].get<int>() > n)
+        throw InputError(fmt::format("{}: skeleton[{}] is not a pair of keypoint numbers 1..{}",
+                                     path.string(), i, n));
+      skeleton.push_back({pair[0].get<int>() - 1, pair[1].get<int>() - 1});
+    }
+    if (!pairs.is_array())
+      throw InputError(fmt::format("{}: \"skeleton\" is not a list", path.string()));
+  }
+  return keypoints;
+}
+
+}  // namespace
+
+KeypointSet select_keypoints(const Scene& scene, const std::string& spec,
+                             Diagnostics& diagnostics) {
+  KeypointSet set;
+  std::vector<Keypoint>& keypoints = set.keypoints;
+  const bool mapped = !spec.empty() && spec[0] == '@';
+  if (mapped) {
+    keypoints = read_keypoint_map(scene, spec.substr(1), set.skeleton, diagnostics);
+  } else if (spec.empty()) {
+    for (int node : pass_joint_nodes(scene))
+      keypoints.push_back(Keypoint{node, scene.nodes[node].name});
   } else {
-    std::stringstream list(names);
+    std::stringstream list(spec);
     for (std::string name; std::getline(list, name, ',');) {
-      int found = -1;
-      for (const Skin& skin : scene.skins)
-        for (int node : skin.joints)
-          if (found < 0 && scene.nodes[node].name == name) found = node;
-      if (found < 0)
+      const int node = find_joint_node(scene, name);
+      if (node < 0)
         throw InputError(
             fmt::format("{}: --keypoint-joints: no joint '{}' in any skin", scene.source, name));
-      add(found);
+      bool listed = false;
+      for (const Keypoint& k : keypoints) listed = listed || k.node == node;
+      if (!listed) keypoints.push_back(Keypoint{node, name});
     }
   }
   if (keypoints.empty())
     throw InputError(fmt::format("{}: has no joints to annotate (no skin)", scene.source));
-  // Each keypoint's nearest keypoint ancestor: COCO's skeleton pairs.
-  for (Keypoint& k : keypoints)
-    for (int n = scene.nodes[k.node].parent; n >= 0; n = scene.nodes[n].parent)
-      if (auto it = index_of_node.find(n); it != index_of_node.end()) {
-        k.parent = it->second;
-        break;
-      }
-  return keypoints;
+  if (!mapped) {
+    // Each keypoint joined to its nearest keypoint ancestor: COCO's skeleton pairs.
+    std::map<int, int> index_of_node;
+    for (size_t i = 0; i < keypoints.size(); ++i)
+      index_of_node[keypoints[i].node] = static_cast<int>(i);
+    for (size_t i = 0; i < keypoints.size(); ++i)
+      for (int n = scene.nodes[keypoints[i].node].parent; n >= 0; n = scene.nodes[n].parent)
+        if (auto it = index_of_node.find(n); it != index_of_node.end()) {
+          set.skeleton.push_back({it->second, static_cast<int>(i)});
+          break;
+        }
+  }
+  return set;
 }
 
 PinholeCamera pinhole(const Camera& camera, int width, int height) {
@@ -105,6 +189,14 @@ nlohmann::json annotate_frame(int frame, double time, const Scene& scene, const 
   const std::vector<glm::dmat4> globals = global_matrices(scene, pose);
   nlohmann::json points = nlohmann::json::array();
   for (const Keypoint& k : keypoints) {
+    if (k.node < 0) {  // mapped, but this asset has no such joint
+      points.push_back({{"name", k.name},
+                        {"world", nullptr},
+                        {"camera", nullptr},
+                        {"pixel", nullptr},
+                        {"visibility", 0}});
+      continue;
+    }
     const glm::dvec3 world = glm::dvec3(globals[k.node][3]);
     glm::dvec3 c;
     const glm::dvec2 pixel = camera.project(world, &c);
@@ -143,13 +235,11 @@ nlohmann::json annotate_frame(int frame, double time, const Scene& scene, const 
           {"bbox_3d", {{"min", vec(mesh_box.lo)}, {"max", vec(mesh_box.hi)}}}};
 }
 
-CocoWriter::CocoWriter(const std::vector<Keypoint>& keypoints, const std::string& category) {
+CocoWriter::CocoWriter(const KeypointSet& keypoints, const std::string& category) {
   nlohmann::json names = nlohmann::json::array(), skeleton = nlohmann::json::array();
-  for (size_t i = 0; i < keypoints.size(); ++i) {
-    names.push_back(keypoints[i].name);
-    if (keypoints[i].parent >= 0)  // COCO numbers keypoints from 1
-      skeleton.push_back({keypoints[i].parent + 1, static_cast<int>(i) + 1});
-  }
+  for (const Keypoint& k : keypoints.keypoints) names.push_back(k.name);
+  for (const auto& [a, b] : keypoints.skeleton)
+    skeleton.push_back({a + 1, b + 1});  // COCO numbers keypoints from 1
   coco_ = {{"info", {{"description", "skinbake render --annotations"}}},
            {"images", nlohmann::json::array()},
            {"annotations", nlohmann::json::array()},

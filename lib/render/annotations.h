@@ -5,12 +5,14 @@
 // whole render.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "anim/pose.h"
+#include "core/diagnostics.h"
 #include "image/image.h"
 #include "render/camera.h"
 #include "scene/scene.h"
@@ -18,14 +20,22 @@
 namespace skinbake {
 
 struct Keypoint {
-  int node = -1;
+  int node = -1;  // -1: a mapped keypoint this asset has no joint for (always visibility 0)
   std::string name;
-  int parent = -1;  // the nearest ancestor that is a keypoint too (index into the list), or -1
+};
+struct KeypointSet {
+  std::vector<Keypoint> keypoints;
+  // Pairs of keypoint indices (0-based) that COCO's skeleton joins: the mapping file's, else each
+  // keypoint and its nearest ancestor that is a keypoint too.
+  std::vector<std::array<int, 2>> skeleton;
 };
 
-// The keypoints: `names` ("a,b,c", in that order), or every joint of every skin in skin order
-// when empty. Throws InputError naming a joint the scene has not.
-std::vector<Keypoint> select_keypoints(const Scene& scene, const std::string& names);
+// The keypoints `spec` names: "a,b,c" (joint names, in that order), "@FILE.json" (a keypoint
+// mapping, README "Annotations": named keypoints, each a joint name tried with every
+// "joint_prefixes" entry, or null; examples/keypoints/mixamo_coco17.json), or every joint of every
+// skin in skin order when empty. Throws InputError naming a joint the scene has not (a mapping's
+// missing joints are warnings in `diagnostics` instead) or what is wrong with the file.
+KeypointSet select_keypoints(const Scene& scene, const std::string& spec, Diagnostics& diagnostics);
 
 // A pinhole model of `camera` for a width x height image: square pixels, principal point at the
 // centre, pixel centres at .5, origin top-left, +y down.
@@ -51,7 +61,7 @@ nlohmann::json annotate_frame(int frame, double time, const Scene& scene, const 
 // Gathers frames' annotations into one COCO keypoints file (images, annotations, categories).
 class CocoWriter {
  public:
-  CocoWriter(const std::vector<Keypoint>& keypoints, const std::string& category);
+  CocoWriter(const KeypointSet& keypoints, const std::string& category);
   // `file_name`: the frame's image, as COCO's images[].file_name.
   void add(const nlohmann::json& frame_annotations, const std::string& file_name);
   const nlohmann::json& json() const { return coco_; }

@@ -93,6 +93,19 @@ std::optional<Orbit> parse_orbit(const std::string& spec) {
   return orbit;
 }
 
+Camera look_at_camera(const Bounds& bounds, const glm::dvec3& position, const glm::dvec3& target,
+                      const glm::dvec3& up, double fov_y) {
+  Camera camera;
+  camera.position = position;
+  camera.target = target;
+  camera.up = glm::normalize(up);
+  camera.fov_y = fov_y;
+  const double reach = glm::length(bounds.center() - position) + bounds.radius() * 1.5;
+  camera.near = std::max(reach * 1e-4, 1e-3);
+  camera.far = reach;
+  return camera;
+}
+
 Camera orbit_camera(const Bounds& bounds, const Orbit& orbit, double time, double fov_y,
                     double aspect) {
   Camera camera = frame_bounds(bounds, "front", fov_y, aspect);

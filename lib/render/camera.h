@@ -30,6 +30,11 @@ struct Camera {
 // field of view of an image of `aspect` (width / height). Throws InputError for an unknown view.
 Camera frame_bounds(const Bounds& bounds, const std::string& view, double fov_y, double aspect);
 
+// A camera at `position` looking at `target` with `up` (world space), its near and far planes
+// set so that `bounds` lies between them seen from there.
+Camera look_at_camera(const Bounds& bounds, const glm::dvec3& position, const glm::dvec3& target,
+                      const glm::dvec3& up, double fov_y);
+
 // Whether `name` is one of the views frame_bounds() knows.
 bool is_named_view(const std::string& name);
 

@@ -1,5 +1,6 @@
 #include "render/render_sequence.h"
 
+#include <deque>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -54,13 +55,13 @@ std::map<std::string, WrittenFile> recorded_files(const std::filesystem::path& m
   if (!manifest.is_object() || !manifest.contains("frames") || !manifest["frames"].is_array())
     return files;
   for (const nlohmann::json& frame : manifest["frames"])
-    for (const auto& [file, bytes, sha] :
-         {std::tuple{"file", "bytes", "sha256"},
-          std::tuple{"second_pass_file", "second_pass_bytes", "second_pass_sha256"}})
-      if (frame.contains(file) && frame.contains(bytes) && frame.contains(sha) &&
-          frame[file].is_string() && frame[bytes].is_number_unsigned() && frame[sha].is_string())
-        files[frame[file].get<std::string>()] =
-            WrittenFile{frame[bytes].get<size_t>(), frame[sha].get<std::string>()};
+    for_each_frame_file(frame, [&](const nlohmann::json& entry, const char* file, const char* bytes,
+                                   const char* sha) {
+      if (entry.contains(file) && entry.contains(bytes) && entry.contains(sha) &&
+          entry[file].is_string() && entry[bytes].is_number_unsigned() && entry[sha].is_string())
+        files[entry[file].get<std::string>()] =
+            WrittenFile{entry[bytes].get<size_t>(), entry[sha].get<std::string>()};
+    });
   return files;
 }
 
@@ -84,25 +85,90 @@ bool verify_frame_file(const std::filesystem::path& path, const RenderSettings& 
 
 }  // namespace
 
+namespace {
+
+// One camera of the run and what it writes: its folder, its frames' entries and the files
+// --resume kept there.
+struct View {
+  std::string name;  // empty for a run with one --camera
+  std::filesystem::path dir;
+  std::function<Camera(int)> camera_at;
+  int camera_node = -1;
+  std::string camera_spec;  // what placed it (--camera, or the rig entry's view)
+  std::map<int, nlohmann::json> frames;
+  std::map<std::string, WrittenFile> kept;
+};
+
+// The files of `frame` a view writes, by manifest key path: the image, the second pass, passes.
+nlohmann::json frame_entry(const RenderSequenceOptions& options, const FrameRange& range, int frame,
+                           bool second) {
+  const std::string name = frame_file_name(options.pattern, frame, options.format);
+  nlohmann::json entry = {{"frame", frame}, {"time", range.time(frame)}, {"file", name}};
+  if (second)
+    entry["second_pass_file"] = frame_file_name(options.second_pattern, frame, options.format);
+  for (const std::string& pass : pass_names(options.settings.passes))
+    entry["passes"][pass] = {{"file", pass_file_name(name, pass)}};
+  return entry;
+}
+
+// Queues the writes of one frame's passes into `dir`.
+void write_passes(ImageWriterPool& writers, const std::filesystem::path& dir,
+                  const nlohmann::json& entry, PassPlanes planes, int png_compression) {
+  auto shared = std::make_shared<PassPlanes>(std::move(planes));
+  const int w = shared->width, h = shared->height;
+  auto path_of = [&](const char* pass) {
+    return dir / entry["passes"][pass]["file"].get<std::string>();
+  };
+  if (!shared->depth.empty())
+    writers.write(path_of("depth"), [path = path_of("depth"), shared, w, h] {
+      return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 1, shared->depth, {"Z"});
+    });
+  if (!shared->normal.empty())
+    writers.write(path_of("normal"), [path = path_of("normal"), shared, w, h] {
+      return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 3, shared->normal,
+                                {"R", "G", "B"});
+    });
+  if (!shared->joint.empty())
+    writers.write(path_of("joint"), [path = path_of("joint"), shared, w, h, png_compression] {
+      return write_id_image(path, w, h, shared->joint, png_compression);
+    });
+  if (!shared->mesh.empty())
+    writers.write(path_of("mesh"), [path = path_of("mesh"), shared, w, h, png_compression] {
+      return write_id_image(path, w, h, shared->mesh, png_compression);
+    });
+  if (!shared->uv.empty())
+    writers.write(path_of("uv"), [path = path_of("uv"), shared, w, h] {
+      return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 2, shared->uv,
+                                {"R", "G"});
+    });
+}
+
+void write_json(const std::filesystem::path& path, const nlohmann::json& json) {
+  AtomicFile file(path);
+  file.write(json.dump(2) + "\n");
+  file.commit();
+}
+
+}  // namespace
+
 RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOptions& options,
                                      Diagnostics& diagnostics,
                                      const std::function<void(int, int)>& progress) {
   FrameSelection selection = select_frames(scene, options.clip, options.fps, options.frames);
   if (options.rest_pose)
     selection = FrameSelection{std::nullopt, frame_range(0.0, options.fps, "0")};
-  const FrameRange& range = selection.range;  // what the camera frames
-  const Chunk chunk = shard_chunk(range.count(), options.shard);
-  if (chunk.count == 0)
-    throw InputError(fmt::format("--shard {}/{}: the selection has only {} frames",
-                                 options.shard.index, options.shard.count, range.count()));
-  FrameRange todo_range = range;  // what this process renders
-  todo_range.first = range.first + chunk.first;
-  todo_range.last = todo_range.first + chunk.count - 1;
+  const FrameRange& range = selection.range;                        // what the camera frames
+  const FrameRange todo_range = shard_range(range, options.shard);  // what this process renders
   const RenderSettings& settings = options.settings;
   if (settings.width < 1 || settings.height < 1 || settings.width > kMaxImageSize ||
       settings.height > kMaxImageSize)
     throw InputError(fmt::format("--size {}x{} is outside 1x1 .. {}x{}", settings.width,
                                  settings.height, kMaxImageSize, kMaxImageSize));
+  const bool rig = !options.cameras.empty();
+  if (rig && (!options.video.empty() || !options.contact_sheet.empty()) &&
+      options.cameras.size() > 1)
+    throw InputError(
+        "--video and --contact-sheet show one camera: they do not go with several --cameras");
   if (!options.video.empty()) {
     check_video_settings(video_container_of(options.video), settings.width, settings.height,
                          options.crf);
@@ -117,9 +183,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     throw InputError(
         "--coco gathers every frame of one process: it does not go with --resume or --shard "
         "(--annotations writes a file per frame, which does)");
+  std::optional<ImageFormat> sheet_format;
   if (!options.contact_sheet.empty()) {
-    parse_image_format(options.contact_sheet.extension().string().substr(
-        std::min<size_t>(1, options.contact_sheet.extension().string().size())));
+    const std::string ext = options.contact_sheet.extension().string();
+    sheet_format = parse_image_format(ext.substr(std::min<size_t>(1, ext.size())));
     if (options.sheet_frames < 1 || options.sheet_frames > 400)
       throw InputError(fmt::format("--sheet-frames {} is outside 1 .. 400", options.sheet_frames));
     if (options.resume || options.shard.sharded())
@@ -127,12 +194,6 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
           "--contact-sheet needs every frame drawn in one process: it does not go with "
           "--resume or --shard");
   }
-  std::error_code ec;
-  std::filesystem::create_directories(options.output_dir, ec);
-  if (!std::filesystem::is_directory(options.output_dir))
-    throw OutputError(
-        fmt::format("{}: cannot be created as an output folder", options.output_dir.string()));
-  remove_stale_temporaries(options.output_dir);  // left by a killed run
   auto pose_at = [&](int frame) {
     return selection.clip ? sample_clip(scene, scene.clips[*selection.clip], range.time(frame))
                           : rest_pose(scene);
@@ -143,16 +204,19 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   const std::future<void> codec_loading = prefetch_image_codec();
   const std::unique_ptr<GlContext> context = create_gl_context(options.gl);
   report.gl = context->info();
-  Renderer renderer(scene, settings, diagnostics);
+  RenderSettings draw_settings = settings;
+  draw_settings.views = rig ? static_cast<int>(options.cameras.size()) : 1;
+  Renderer renderer(scene, draw_settings, diagnostics);
   std::unique_ptr<Renderer> second;
   if (!options.second_pass_colors.empty()) {
-    RenderSettings second_settings = settings;
+    RenderSettings second_settings = draw_settings;
     second_settings.vertex_colors = options.second_pass_colors;
     second_settings.map_weight = options.second_pass_map_weight;
+    second_settings.passes = PassSet{};
     second = std::make_unique<Renderer>(scene, second_settings, diagnostics);
   }
 
-  // One camera for the whole sequence: the union of the skinned bounds over every frame, from
+  // One framing for the whole sequence: the union of the skinned bounds over every frame, from
   // the fast CPU skinner (positions only, batches of frames on every core) rather than a second
   // GPU skinning pass; dual-quaternion skinning, which it does not do, keeps the GPU pass.
   Bounds bounds;
@@ -177,235 +241,302 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     }
   }
   const double aspect = static_cast<double>(settings.width) / settings.height;
-  // A named view frames the bounds once; a node name follows that node (it may be animated),
-  // looking down its local -Z with its local +Y up, as glTF and COLLADA cameras do.
-  const std::optional<Orbit> orbit = parse_orbit(options.camera);
   const std::optional<Jitter> jitter = parse_jitter(options.camera_jitter);
-  const bool named = is_named_view(options.camera) || orbit;
-  int camera_node = -1;
-  for (size_t n = 0; n < scene.nodes.size() && !named; ++n)
-    if (scene.nodes[n].name == options.camera) camera_node = static_cast<int>(n);
-  if (!named && camera_node < 0)
-    throw InputError(
-        fmt::format("{}: --camera '{}' is neither a view (auto, front, back, left, right, top, "
-                    "three-quarter, orbit:DEG_PER_S[,ELEVATION]) nor a node of the asset",
-                    scene.source, options.camera));
-  // A camera of the asset on that node brings its field of view.
-  double fov = options.fov;
-  for (const SceneCamera& c : scene.cameras)
-    if (c.node == camera_node && c.yfov_degrees > 0) fov = c.yfov_degrees;
-  report.camera =
-      frame_bounds(bounds, is_named_view(options.camera) ? options.camera : "auto", fov, aspect);
-  const Camera framing = report.camera;  // the node camera starts from it (field of view)
-  auto placed_at = [&](int frame) {
-    if (orbit) return orbit_camera(bounds, *orbit, range.time(frame), fov, aspect);
-    if (camera_node < 0) return framing;
-    const glm::dmat4 world = global_matrices(scene, pose_at(frame))[camera_node];
-    Camera camera = framing;
-    camera.position = glm::dvec3(world[3]);
-    camera.target = camera.position - glm::normalize(glm::dvec3(world[2]));
-    camera.up = glm::normalize(glm::dvec3(world[1]));
-    const double reach = glm::length(bounds.center() - camera.position) + bounds.radius() * 1.5;
-    camera.near = std::max(reach * 1e-4, 1e-3);
-    camera.far = reach;
-    return camera;
-  };
-  auto camera_at = [&](int frame) {
-    return jitter ? jitter_camera(placed_at(frame), *jitter, frame) : placed_at(frame);
-  };
-  report.camera = camera_at(range.first);  // what the manifest records
-  const std::filesystem::path manifest_path =
-      options.output_dir / manifest_file_name(options.shard);
 
-  // Pipeline: frame k + 1 is drawn while frame k's pixels come back (pixel buffer objects), and
-  // encoding runs on worker threads (bounded queue, so memory stays flat).
-  nlohmann::json frames = nlohmann::json::array();
-  std::vector<int> todo;
-  const std::map<std::string, WrittenFile> previous =
-      options.resume ? recorded_files(manifest_path) : std::map<std::string, WrittenFile>{};
-  std::map<std::string, WrittenFile> kept;  // frames --resume verified and skips
-  for (int frame = todo_range.first; frame <= todo_range.last; ++frame) {
-    const std::string name = frame_file_name(options.pattern, frame, options.format);
-    frames.push_back({{"frame", frame}, {"time", range.time(frame)}, {"file", name}});
-    std::vector<std::string> files = {name};
-    if (second) {
-      files.push_back(frame_file_name(options.second_pattern, frame, options.format));
-      frames.back()["second_pass_file"] = files.back();
+  // The views. A named view frames the bounds once; a node name follows that node (it may be
+  // animated), looking down its local -Z with its local +Y up, as glTF and COLLADA cameras do.
+  std::vector<CameraSpec> specs = options.cameras;
+  if (!rig) specs.push_back(CameraSpec{"", options.camera});
+  std::vector<View> views;
+  for (const CameraSpec& spec : specs) {
+    View& view = views.emplace_back();
+    view.name = spec.name;
+    view.dir = rig ? options.output_dir / spec.name : options.output_dir;
+    double fov = spec.fov > 0 ? spec.fov : options.fov;
+    std::function<Camera(int)> placed_at;
+    if (spec.view.empty()) {
+      view.camera_spec = "look-at";
+      const Camera fixed = look_at_camera(bounds, spec.position, spec.target, spec.up, fov);
+      placed_at = [fixed](int) { return fixed; };
+    } else {
+      view.camera_spec = spec.view;
+      const std::optional<Orbit> orbit = parse_orbit(spec.view);
+      const bool named = is_named_view(spec.view) || orbit;
+      for (size_t n = 0; n < scene.nodes.size() && !named; ++n)
+        if (scene.nodes[n].name == spec.view) view.camera_node = static_cast<int>(n);
+      if (!named && view.camera_node < 0)
+        throw InputError(fmt::format(
+            "{}: {} '{}' is neither a view (auto, front, back, left, right, top, "
+            "three-quarter, orbit:DEG_PER_S[,ELEVATION]) nor a node of the asset",
+            scene.source, rig ? fmt::format("--cameras: camera '{}': view", spec.name) : "--camera",
+            spec.view));
+      // A camera of the asset on that node brings its field of view.
+      for (const SceneCamera& c : scene.cameras)
+        if (c.node == view.camera_node && c.yfov_degrees > 0) fov = c.yfov_degrees;
+      const Camera framing =
+          frame_bounds(bounds, is_named_view(spec.view) ? spec.view : "auto", fov, aspect);
+      const int node = view.camera_node;
+      placed_at = [&, orbit, framing, node, fov](int frame) {
+        if (orbit) return orbit_camera(bounds, *orbit, range.time(frame), fov, aspect);
+        if (node < 0) return framing;
+        const glm::dmat4 world = global_matrices(scene, pose_at(frame))[node];
+        const glm::dvec3 position(world[3]);
+        return look_at_camera(bounds, position, position - glm::normalize(glm::dvec3(world[2])),
+                              glm::dvec3(world[1]), framing.fov_y);
+      };
     }
+    view.camera_at = [placed_at, jitter](int frame) {
+      return jitter ? jitter_camera(placed_at(frame), *jitter, frame) : placed_at(frame);
+    };
+    std::error_code ec;
+    std::filesystem::create_directories(view.dir, ec);
+    if (!std::filesystem::is_directory(view.dir))
+      throw OutputError(
+          fmt::format("{}: cannot be created as an output folder", view.dir.string()));
+    remove_stale_temporaries(view.dir);  // left by a killed run
+  }
+  report.camera = views.front().camera_at(range.first);  // what the manifest records
+
+  // Which frames are still to draw: with --resume, a frame is skipped only when every file of
+  // every view verifies.
+  std::vector<int> todo;
+  for (View& view : views) {
+    const std::map<std::string, WrittenFile> previous =
+        options.resume ? recorded_files(view.dir / manifest_file_name(options.shard))
+                       : std::map<std::string, WrittenFile>{};
+    for (int frame = todo_range.first; frame <= todo_range.last; ++frame)
+      view.frames[frame] = frame_entry(options, range, frame, second != nullptr);
+    if (!options.resume) continue;
+    for (auto& [frame, entry] : view.frames)
+      for_each_frame_file(entry, [&](const nlohmann::json& e, const char* file, const char*,
+                                     const char*) {
+        if (e.contains(file))
+          verify_frame_file(view.dir / e[file].get<std::string>(), settings, previous, view.kept);
+      });
+  }
+  for (int frame = todo_range.first; frame <= todo_range.last; ++frame) {
     bool complete = options.resume;
-    for (const std::string& file : files)
-      complete = complete && verify_frame_file(options.output_dir / file, settings, previous, kept);
+    for (const View& view : views)
+      for_each_frame_file(view.frames.at(frame),
+                          [&](const nlohmann::json& e, const char* file, const char*, const char*) {
+                            if (e.contains(file))
+                              complete = complete && view.kept.count(e[file].get<std::string>());
+                          });
     if (complete)
       ++report.skipped;
     else
       todo.push_back(frame);
   }
+
+  // Pipeline: frame k + 1 is drawn while frame k's pixels come back (pixel buffer objects), and
+  // encoding runs on worker threads (bounded queue, so memory stays flat).
   const int threads =
       options.encode_threads > 0
           ? options.encode_threads
           : static_cast<int>(std::max(1u, std::min(4u, std::thread::hardware_concurrency())));
-  ImageWriterPool writers(threads, 2 * threads, options.png_compression);
+  ImageWriterPool writers(threads, 2 * threads * static_cast<int>(views.size()),
+                          options.png_compression);
+  const PassSet& passes = settings.passes;
+  for (const View& view : views) {
+    if (passes.joint) write_json(view.dir / "joint_palette.json", joint_palette(scene));
+    if (passes.mesh) write_json(view.dir / "mesh_palette.json", mesh_palette(scene));
+  }
   // Annotations: the keypoints and the epsilon are fixed for the run; each frame's 3D box comes
-  // from the fast CPU skinner (positions only), not a second GPU pass.
+  // from the fast CPU skinner (positions only), once for all views, not a second GPU pass.
   const bool annotate = options.annotations || !options.coco.empty();
-  std::vector<Keypoint> keypoints;
+  KeypointSet keypoints;
   std::unique_ptr<CocoWriter> coco;
   std::unique_ptr<ThreadPool> annotation_pool;
   std::unique_ptr<FastSkinner> box_skinner;
   const double epsilon = options.occlusion_epsilon >= 0 ? options.occlusion_epsilon
                                                         : 0.05 * glm::length(bounds.hi - bounds.lo);
   if (annotate) {
-    keypoints = select_keypoints(scene, options.keypoint_joints);
+    keypoints = select_keypoints(scene, options.keypoint_joints, diagnostics);
     if (!options.coco.empty())
       coco = std::make_unique<CocoWriter>(keypoints,
                                           std::filesystem::path(scene.source).stem().string());
     annotation_pool = std::make_unique<ThreadPool>();
     box_skinner = std::make_unique<FastSkinner>(scene, all_meshes(scene), false, *annotation_pool);
     if (options.annotations)
-      std::filesystem::create_directories(options.output_dir / "annotations");
+      for (const View& view : views) std::filesystem::create_directories(view.dir / "annotations");
   }
   std::unique_ptr<ContactSheet> sheet;
-  if (!options.contact_sheet.empty())
+  if (sheet_format)
     sheet = std::make_unique<ContactSheet>(todo, options.sheet_frames, settings.width,
                                            settings.height, range.fps);
   std::unique_ptr<VideoWriter> video;
   if (!options.video.empty())
     video = std::make_unique<VideoWriter>(options.video, settings.width, settings.height, range.fps,
                                           options.crf);
+  std::deque<Pose> poses_in_flight;  // the poses of the frames submitted and not yet retrieved
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
     while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight) {
-      const Pose pose = pose_at(todo[submitted]);
-      const Camera camera = camera_at(todo[submitted]);
-      renderer.submit(pose, camera);
-      if (second) second->submit(pose, camera);  // the same pose and camera
+      poses_in_flight.push_back(pose_at(todo[submitted]));
+      std::vector<Camera> cameras;
+      for (const View& view : views) cameras.push_back(view.camera_at(todo[submitted]));
+      renderer.submit(poses_in_flight.back(), cameras);
+      if (second) second->submit(poses_in_flight.back(), cameras);  // the same pose and cameras
       ++submitted;
     }
     const int frame = todo[done];
-    Image image = renderer.retrieve();
-    if (options.overlay) options.overlay(image);
-    if (video) video->add(image);  // in frame order, on this thread: the encoder is sequential
-    if (sheet && sheet->wants(frame)) sheet->add(frame, image);
+    const Pose pose = std::move(poses_in_flight.front());
+    poses_in_flight.pop_front();
+    std::vector<PassPlanes> planes;
+    std::vector<Image> images = renderer.retrieve_views(passes.any() ? &planes : nullptr);
+    std::vector<Image> second_images;
+    if (second) second_images = second->retrieve_views();
+    Bounds box;  // the skinned mesh's, for the annotations of every view
     if (annotate) {
-      const Pose pose = pose_at(frame);
       std::vector<FrameVertices> posed;
       box_skinner->start({pose}, posed);
       box_skinner->wait();
-      Bounds box;
       for (const glm::vec3& p : posed[0].positions) box.add(glm::dvec3(p));
-      const nlohmann::json labels = annotate_frame(
-          frame, range.time(frame), scene, pose, keypoints,
-          pinhole(camera_at(frame), settings.width, settings.height), image, epsilon, box);
-      if (options.annotations) {
-        std::filesystem::path name = frame_file_name(options.pattern, frame, options.format);
-        AtomicFile file(options.output_dir / "annotations" / name.replace_extension(".json"));
-        file.write(labels.dump(2) + "\n");
-        file.commit();
-      }
-      if (coco) coco->add(labels, frame_file_name(options.pattern, frame, options.format));
     }
-    if (!options.video_only)
-      writers.write(options.output_dir / frame_file_name(options.pattern, frame, options.format),
-                    options.format, std::move(image), options.depth);
-    if (second) {
-      Image pass = second->retrieve();
-      if (options.second_overlay) options.second_overlay(pass);
-      writers.write(
-          options.output_dir / frame_file_name(options.second_pattern, frame, options.format),
-          options.format, std::move(pass), options.depth);
+    for (size_t v = 0; v < views.size(); ++v) {
+      const View& view = views[v];
+      const nlohmann::json& entry = view.frames.at(frame);
+      Image& image = images[v];
+      if (options.overlay) options.overlay(image);
+      if (video) video->add(image);  // in frame order, on this thread: the encoder is sequential
+      if (sheet && sheet->wants(frame)) sheet->add(frame, image);
+      if (annotate) {
+        const nlohmann::json labels = annotate_frame(
+            frame, range.time(frame), scene, pose, keypoints.keypoints,
+            pinhole(view.camera_at(frame), settings.width, settings.height), image, epsilon, box);
+        std::filesystem::path name = entry["file"].get<std::string>();
+        if (options.annotations)
+          write_json(view.dir / "annotations" / name.replace_extension(".json"), labels);
+        if (coco)
+          coco->add(labels, rig ? view.name + "/" + entry["file"].get<std::string>()
+                                : entry["file"].get<std::string>());
+      }
+      if (passes.any())
+        write_passes(writers, view.dir, entry, std::move(planes[v]), options.png_compression);
+      if (!options.video_only)
+        writers.write(view.dir / entry["file"].get<std::string>(), options.format, std::move(image),
+                      options.depth);
+      if (second) {
+        Image& pass = second_images[v];
+        if (options.second_overlay) options.second_overlay(pass);
+        writers.write(view.dir / entry["second_pass_file"].get<std::string>(), options.format,
+                      std::move(pass), options.depth);
+      }
     }
     ++report.rendered;
     if (progress) progress(report.skipped + report.rendered, todo_range.count());
     if (stop_requested()) break;  // the frames in flight are dropped; the written ones kept
   }
   writers.finish();
+  report.skinning_passes = renderer.skinning_passes();
   if (coco && !stop_requested()) {
     AtomicFile file(options.coco);
     file.write(coco->json().dump() + "\n");
     file.commit();
   }
   std::optional<WrittenFile> sheet_file;
-  if (sheet && !stop_requested()) {
-    const std::string ext = options.contact_sheet.extension().string();
-    sheet_file = write_image(options.contact_sheet, parse_image_format(ext.substr(1)),
-                             sheet->finish(), false, options.png_compression);
-  }
+  if (sheet && !stop_requested())
+    sheet_file = write_image(options.contact_sheet, *sheet_format, sheet->finish(), false,
+                             options.png_compression);
   std::optional<WrittenFile> video_file;
   if (video && !stop_requested()) video_file = video->finish();  // a stopped run keeps no video
-  // Each frame's size and hash, so that --resume can tell a complete frame from a broken one.
-  std::map<std::string, WrittenFile> on_disk = kept;
-  for (const auto& [path, file] : writers.written()) on_disk[path.filename().string()] = file;
-  const int signal = stop_requested();
-  nlohmann::json listed = nlohmann::json::array();
-  for (nlohmann::json& frame : frames) {
-    bool done = true;
-    for (const char* key : {"file", "second_pass_file"}) {
-      if (!frame.contains(key)) continue;
-      auto it = on_disk.find(frame[key].get<std::string>());
-      if (it == on_disk.end()) {
-        done = false;
-        continue;
-      }
-      frame[std::string(key) == "file" ? "bytes" : "second_pass_bytes"] = it->second.bytes;
-      frame[std::string(key) == "file" ? "sha256" : "second_pass_sha256"] = it->second.sha256;
-    }
-    if (done) listed.push_back(frame);
-  }
-  frames = listed;
   if (todo.empty() && progress) progress(todo_range.count(), todo_range.count());
+  const int signal = stop_requested();
+  const std::map<std::filesystem::path, WrittenFile> written = writers.written();
 
-  nlohmann::json& manifest = report.manifest;
-  manifest["skinbake_version"] = kVersion;
-  manifest["asset"] = {{"path", scene.source}, {"sha256", sha256_of_file(scene.source)}};
-  manifest["clip"] =
-      selection.clip ? nlohmann::json(scene.clips[*selection.clip].name) : nlohmann::json(nullptr);
-  manifest["fps"] = range.fps;
-  manifest["skinning"] = skinning_method_name(settings.skinning);
-  manifest["frames"] = frames;
-  manifest["image"] = {{"width", settings.width},
-                       {"height", settings.height},
-                       {"format", image_extension(options.format)},
-                       {"msaa", renderer.samples()}};
-  const Camera& camera = report.camera;
-  manifest["camera_node"] =
-      camera_node >= 0 ? nlohmann::json(options.camera) : nlohmann::json(nullptr);
-  manifest["camera"] = {{"position", {camera.position.x, camera.position.y, camera.position.z}},
-                        {"target", {camera.target.x, camera.target.y, camera.target.z}},
-                        {"up", {camera.up.x, camera.up.y, camera.up.z}},
-                        {"fov_y", camera.fov_y}};
-  manifest["gl"] = {{"backend", report.gl.backend},
-                    {"renderer", report.gl.renderer},
-                    {"version", report.gl.version}};
-  if (video_file)
-    manifest["video"] = {{"file", options.video.string()},
-                         {"format", video_container_of(options.video)},
-                         {"frames", video->frames()},
-                         {"bytes", video_file->bytes},
-                         {"sha256", video_file->sha256}};
-  if (annotate)
-    manifest["annotations"] = {
-        {"folder", options.annotations ? nlohmann::json("annotations") : nlohmann::json(nullptr)},
-        {"coco",
-         options.coco.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.coco.string())},
-        {"keypoints", keypoints.size()},
-        {"occlusion_epsilon", epsilon}};
-  if (sheet_file)
-    manifest["contact_sheet"] = {{"file", options.contact_sheet.string()},
-                                 {"frames", sheet->frames()},
-                                 {"columns", sheet->columns()},
-                                 {"rows", sheet->rows()},
-                                 {"bytes", sheet_file->bytes},
-                                 {"sha256", sheet_file->sha256}};
-  manifest["options"] = options.command_options;
-  manifest["complete"] = signal == 0;
-  if (options.shard.sharded())
-    manifest["shard"] = {{"index", options.shard.index},
-                         {"count", options.shard.count},
-                         {"first_frame", range.first},
-                         {"last_frame", range.last}};
-  AtomicFile file(manifest_path);
-  file.write(manifest.dump(2) + "\n");
-  file.commit();
+  // One manifest per view. Each frame lists its files' sizes and hashes, so that --resume can
+  // tell a complete frame from a broken one; a frame with a file missing is not listed.
+  for (size_t v = 0; v < views.size(); ++v) {
+    View& view = views[v];
+    std::map<std::string, WrittenFile> on_disk = view.kept;
+    for (const auto& [path, file] : written)
+      if (path.parent_path() == view.dir) on_disk[path.filename().string()] = file;
+    nlohmann::json frames = nlohmann::json::array();
+    for (auto& [frame, entry] : view.frames) {
+      bool done = true;
+      for_each_frame_file(
+          entry, [&](nlohmann::json& e, const char* file, const char* bytes, const char* sha) {
+            if (!e.contains(file)) return;
+            auto it = on_disk.find(e[file].get<std::string>());
+            if (it == on_disk.end()) {
+              done = false;
+              return;
+            }
+            e[bytes] = it->second.bytes;
+            e[sha] = it->second.sha256;
+          });
+      if (done) frames.push_back(entry);
+    }
+
+    nlohmann::json manifest;
+    manifest["skinbake_version"] = kVersion;
+    manifest["asset"] = {{"path", scene.source}, {"sha256", sha256_of_file(scene.source)}};
+    manifest["clip"] = selection.clip ? nlohmann::json(scene.clips[*selection.clip].name)
+                                      : nlohmann::json(nullptr);
+    manifest["fps"] = range.fps;
+    manifest["skinning"] = skinning_method_name(settings.skinning);
+    manifest["frames"] = frames;
+    manifest["image"] = {{"width", settings.width},
+                         {"height", settings.height},
+                         {"format", image_extension(options.format)},
+                         {"msaa", renderer.samples()}};
+    const Camera camera = view.camera_at(range.first);
+    if (rig) manifest["view"] = view.name;
+    manifest["camera_node"] =
+        view.camera_node >= 0 ? nlohmann::json(view.camera_spec) : nlohmann::json(nullptr);
+    manifest["camera"] = {{"position", {camera.position.x, camera.position.y, camera.position.z}},
+                          {"target", {camera.target.x, camera.target.y, camera.target.z}},
+                          {"up", {camera.up.x, camera.up.y, camera.up.z}},
+                          {"fov_y", camera.fov_y}};
+    manifest["gl"] = {{"backend", report.gl.backend},
+                      {"renderer", report.gl.renderer},
+                      {"version", report.gl.version}};
+    if (passes.any()) {
+      nlohmann::json info = {
+          {"names", pass_names(passes)},
+          {"sampling", renderer.samples() > 1 ? "first sample" : "pixel centre"}};
+      if (passes.depth) info["depth"] = "camera-space z along the view axis, metres; 0: none";
+      if (passes.normal) info["normal"] = "world-space unit normal towards the camera; 0: none";
+      if (passes.joint) info["joint_palette"] = "joint_palette.json";
+      if (passes.mesh) info["mesh_palette"] = "mesh_palette.json";
+      if (passes.uv) info["uv"] = "TEXCOORD_0; 0: none";
+      manifest["passes"] = info;
+    }
+    if (video_file)
+      manifest["video"] = {{"file", options.video.string()},
+                           {"format", video_container_of(options.video)},
+                           {"frames", video->frames()},
+                           {"bytes", video_file->bytes},
+                           {"sha256", video_file->sha256}};
+    if (annotate)
+      manifest["annotations"] = {
+          {"folder", options.annotations ? nlohmann::json("annotations") : nlohmann::json(nullptr)},
+          {"coco",
+           options.coco.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.coco.string())},
+          {"keypoints", keypoints.keypoints.size()},
+          {"occlusion_epsilon", epsilon}};
+    if (sheet_file)
+      manifest["contact_sheet"] = {{"file", options.contact_sheet.string()},
+                                   {"frames", sheet->frames()},
+                                   {"columns", sheet->columns()},
+                                   {"rows", sheet->rows()},
+                                   {"bytes", sheet_file->bytes},
+                                   {"sha256", sheet_file->sha256}};
+    if (rig) {
+      nlohmann::json names = nlohmann::json::array();
+      for (const View& other : views) names.push_back(other.name);
+      manifest["cameras"] = names;
+    }
+    manifest["options"] = options.command_options;
+    manifest["complete"] = signal == 0;
+    if (options.shard.sharded())
+      manifest["shard"] = {{"index", options.shard.index},
+                           {"count", options.shard.count},
+                           {"first_frame", range.first},
+                           {"last_frame", range.last}};
+    write_json(view.dir / manifest_file_name(options.shard), manifest);
+    if (v == 0) report.manifest = manifest;
+  }
   if (signal) throw Interrupted(signal);
   return report;
 }

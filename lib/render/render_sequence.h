@@ -12,6 +12,8 @@
 #include "gl/gl_context.h"
 #include "image/image_io.h"
 #include "jobs/shard.h"
+#include "render/camera_rig.h"
+#include "render/frame_files.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
@@ -25,9 +27,14 @@ struct RenderSequenceOptions {
   ImageFormat format = ImageFormat::kPng;
   std::string pattern = "frame_%04d";  // printf-style %d / %0Nd for the frame number
   std::string camera = "auto";         // a view or orbit:... (camera.h), or a node to look through
-  std::string camera_jitter;           // camera.h parse_jitter(); empty: none
-  double fov = 40.0;                   // vertical, degrees
-  bool depth = false;                  // EXR: add a Z channel
+  // Several cameras instead (render/camera_rig.h): every frame is skinned once and drawn from
+  // each into output_dir/<name>/, which then holds what a run with that camera alone writes.
+  std::vector<CameraSpec> cameras;
+  std::string camera_jitter;  // camera.h parse_jitter(); empty: none
+  double fov = 40.0;          // vertical, degrees
+  bool depth = false;         // EXR: add a Z channel
+  // Render passes are settings.passes (render/passes.h): files beside each frame
+  // (pass_file_name), joint_palette.json and mesh_palette.json beside them.
   int png_compression = kDefaultPngCompression;  // zlib level 0-9
   int encode_threads = 0;  // writer threads; 0: one per core, at most 4 (README "Performance")
   bool resume = false;     // skip frames whose files exist (complete: they are renamed into place)
@@ -62,10 +69,11 @@ struct RenderSequenceOptions {
 };
 
 struct RenderSequenceReport {
-  int rendered = 0, skipped = 0;
+  int rendered = 0, skipped = 0;  // frames (each drawn from every camera)
   GlContextInfo gl;
-  Camera camera;
-  nlohmann::json manifest;
+  Camera camera;            // the (first) camera at the first frame
+  nlohmann::json manifest;  // the (first camera's) manifest
+  int skinning_passes = 0;  // GPU skinning passes of the draw
 };
 
 // The manifest's file name: manifest.json, or manifest.shard-K-of-N.json for a shard.

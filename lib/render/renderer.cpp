@@ -21,7 +21,37 @@ Shading parse_shading(const std::string& name) {
 
 namespace {
 
-enum Attribute : GLuint { kPosition = 0, kNormal, kUv, kColor };
+enum Attribute : GLuint { kPosition = 0, kNormal, kUv, kColor, kJointIds, kJointWeights };
+
+// Colour attachments of the draw: colour, eye distance, and with passes normal + depth, ids, uv.
+constexpr GLenum kPassAttachments[] = {GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3,
+                                       GL_COLOR_ATTACHMENT4};
+constexpr GLenum kPassFormats[] = {GL_RGBA32F, GL_RG16UI, GL_RG32F};
+
+// `source` with `#define name` after its #version line.
+std::string with_define(const std::string& source, const std::string& name) {
+  const size_t line_end = source.find('\n');
+  return source.substr(0, line_end + 1) + "#define " + name + "\n" + source.substr(line_end + 1);
+}
+
+void set_draw_buffers(int count) {
+  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
+                            GL_COLOR_ATTACHMENT3, GL_COLOR_ATTACHMENT4};
+  glDrawBuffers(count, buffers);
+}
+
+void check_framebuffer(const char* what) {
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw GlContextError(fmt::format("this GL cannot make the {} framebuffer", what));
+}
+
+gl::Texture make_multisample_texture(int samples, GLenum format, int width, int height) {
+  gl::Texture texture = gl::make_texture();
+  glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, texture.id());
+  glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, width, height, GL_TRUE);
+  glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
+  return texture;
+}
 
 gl::Renderbuffer make_renderbuffer(int samples, GLenum format, int width, int height) {
   GLuint id = 0;
@@ -52,20 +82,45 @@ gl::Framebuffer make_framebuffer(GLuint color, GLuint distance, GLuint depth) {
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnostics& diagnostics)
     : scene_(scene), settings_(settings), skinner_(scene, all_meshes(scene), settings.skinning) {
+  const bool passes = settings.passes.any();
+  auto source = [&](const char* name) {
+    return passes ? with_define(shader_source(name), "SKINBAKE_PASSES") : shader_source(name);
+  };
   const gl::Shader vertex =
-      gl::compile_shader(GL_VERTEX_SHADER, shader_source("render.vert"), "render.vert");
+      gl::compile_shader(GL_VERTEX_SHADER, source("render.vert"), "render.vert");
   const gl::Shader fragment =
-      gl::compile_shader(GL_FRAGMENT_SHADER, shader_source("render.frag"), "render.frag");
-  program_ = gl::link_program(
-      {&vertex, &fragment},
-      [](GLuint program) {
-        glBindAttribLocation(program, kPosition, "a_world_position");
-        glBindAttribLocation(program, kNormal, "a_world_normal");
-        glBindAttribLocation(program, kUv, "a_uv");
-        glBindAttribLocation(program, kColor, "a_color");
-      },
-      "render");
+      gl::compile_shader(GL_FRAGMENT_SHADER, source("render.frag"), "render.frag");
+  auto bind_attributes = [](GLuint program) {
+    glBindAttribLocation(program, kPosition, "a_world_position");
+    glBindAttribLocation(program, kNormal, "a_world_normal");
+    glBindAttribLocation(program, kUv, "a_uv");
+    glBindAttribLocation(program, kColor, "a_color");
+    glBindAttribLocation(program, kJointIds, "a_joint_ids");
+    glBindAttribLocation(program, kJointWeights, "a_joint_weights");
+  };
+  if (passes) {
+    const gl::Shader geometry =
+        gl::compile_shader(GL_GEOMETRY_SHADER, source("render.geom"), "render.geom");
+    program_ = gl::link_program({&vertex, &geometry, &fragment}, bind_attributes, "render");
+    const gl::Shader resolve_vertex = gl::compile_shader(
+        GL_VERTEX_SHADER, shader_source("pass_resolve.vert"), "pass_resolve.vert");
+    const gl::Shader resolve_fragment = gl::compile_shader(
+        GL_FRAGMENT_SHADER, shader_source("pass_resolve.frag"), "pass_resolve.frag");
+    pass_resolve_program_ =
+        gl::link_program({&resolve_vertex, &resolve_fragment}, {}, "pass resolve");
+    resolve_vao_ = gl::make_vertex_array();
+    if (settings.passes.mesh && scene.meshes.size() >= 0xffff)
+      throw InputError(fmt::format("{}: has {} meshes; the mesh pass numbers at most 65534",
+                                   scene.source, scene.meshes.size()));
+    if (settings.passes.joint && pass_joint_nodes(scene).size() >= kNoJoint)
+      throw InputError(fmt::format("{}: has {} joints; the joint pass numbers at most 65534",
+                                   scene.source, pass_joint_nodes(scene).size()));
+  } else {
+    program_ = gl::link_program({&vertex, &fragment}, bind_attributes, "render");
+  }
   vao_ = gl::make_vertex_array();
+  const std::vector<std::vector<VertexJoints>> vertex_joints =
+      passes ? pass_vertex_joints(scene) : std::vector<std::vector<VertexJoints>>{};
 
   const std::vector<size_t> firsts = skinner_.first_vertices();
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
@@ -116,30 +171,92 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
       }
       if (textures_.count(image)) draw.texture = image;
     }
+    if (passes && mesh.skinned()) {
+      const std::vector<VertexJoints>& joints = vertex_joints[m];
+      std::vector<std::uint32_t> ids;
+      std::vector<glm::vec4> weights;
+      for (const VertexJoints& v : joints) {
+        ids.insert(ids.end(), v.ids.begin(), v.ids.end());
+        weights.push_back(v.weights);
+      }
+      draw.joint_ids = upload(GL_ARRAY_BUFFER, ids.data(), ids.size() * 4);
+      draw.joint_weights = upload(GL_ARRAY_BUFFER, weights.data(), weights.size() * 16);
+    } else if (passes && !vertex_joints[m].empty()) {
+      draw.rigid_joint = vertex_joints[m][0].ids[0];
+    }
     draws_.push_back(std::move(draw));
   }
   glBindVertexArray(0);
 
-  GLint max_samples = 1;
+  GLint max_samples = 1, max_integer_samples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  if (passes) {  // the ids target is an integer one, whose limit may be lower
+    glGetIntegerv(GL_MAX_INTEGER_SAMPLES, &max_integer_samples);
+    max_samples = std::min(max_samples, max_integer_samples);
+  }
   samples_ = std::clamp(settings.msaa, 1, std::max(1, static_cast<int>(max_samples)));
+  views_ = std::max(1, settings.views);
   const int w = settings.width, h = settings.height;
   resolve_color_ = make_renderbuffer(1, GL_RGBA16F, w, h);
   resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
   resolve_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
   resolve_fbo_ = make_framebuffer(resolve_color_.id(), resolve_distance_.id(), resolve_depth_.id());
+  if (passes && samples_ == 1) {  // drawn straight into the resolve framebuffer
+    pass_normal_depth_ = make_renderbuffer(1, kPassFormats[0], w, h);
+    pass_ids_ = make_renderbuffer(1, kPassFormats[1], w, h);
+    pass_uv_ = make_renderbuffer(1, kPassFormats[2], w, h);
+    const GLuint targets[] = {pass_normal_depth_.id(), pass_ids_.id(), pass_uv_.id()};
+    for (int i = 0; i < 3; ++i)
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, kPassAttachments[i], GL_RENDERBUFFER, targets[i]);
+    set_draw_buffers(5);
+    check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");
+  }
   if (samples_ > 1) {
     msaa_color_ = make_renderbuffer(samples_, GL_RGBA16F, w, h);
     msaa_distance_ = make_renderbuffer(samples_, GL_R32F, w, h);
     msaa_depth_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, w, h);
     msaa_fbo_ = make_framebuffer(msaa_color_.id(), msaa_distance_.id(), msaa_depth_.id());
+    if (passes) {
+      ms_normal_depth_ = make_multisample_texture(samples_, kPassFormats[0], w, h);
+      ms_ids_ = make_multisample_texture(samples_, kPassFormats[1], w, h);
+      ms_uv_ = make_multisample_texture(samples_, kPassFormats[2], w, h);
+      const GLuint targets[] = {ms_normal_depth_.id(), ms_ids_.id(), ms_uv_.id()};
+      for (int i = 0; i < 3; ++i)
+        glFramebufferTexture2D(GL_FRAMEBUFFER, kPassAttachments[i], GL_TEXTURE_2D_MULTISAMPLE,
+                               targets[i], 0);
+      set_draw_buffers(5);
+      check_framebuffer("multisampled render pass");
+      // The resolved planes: sample 0 of each, drawn by pass_resolve.frag.
+      pass_normal_depth_ = make_renderbuffer(1, kPassFormats[0], w, h);
+      pass_ids_ = make_renderbuffer(1, kPassFormats[1], w, h);
+      pass_uv_ = make_renderbuffer(1, kPassFormats[2], w, h);
+      GLuint id = 0;
+      glGenFramebuffers(1, &id);
+      pass_fbo_ = gl::Framebuffer(id);
+      glBindFramebuffer(GL_FRAMEBUFFER, id);
+      const GLuint planes[] = {pass_normal_depth_.id(), pass_ids_.id(), pass_uv_.id()};
+      for (int i = 0; i < 3; ++i)
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_RENDERBUFFER,
+                                  planes[i]);
+      set_draw_buffers(3);
+      check_framebuffer("render pass resolve");
+    }
   }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  readbacks_.resize(static_cast<size_t>(kFramesInFlight) * views_);
+  auto pixel_buffer = [&](gl::Buffer& buffer, int bytes_per_pixel) {
+    buffer = gl::make_buffer();
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer.id());
+    glBufferData(GL_PIXEL_PACK_BUFFER, static_cast<GLsizeiptr>(w) * h * bytes_per_pixel, nullptr,
+                 GL_STREAM_READ);
+  };
   for (Readback& slot : readbacks_) {
-    for (auto [buffer, channels] : {std::pair{&slot.color, 4}, std::pair{&slot.distance, 1}}) {
-      *buffer = gl::make_buffer();
-      glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer->id());
-      glBufferData(GL_PIXEL_PACK_BUFFER, static_cast<GLsizeiptr>(w) * h * channels * 4, nullptr,
-                   GL_STREAM_READ);
+    pixel_buffer(slot.color, 16);
+    pixel_buffer(slot.distance, 4);
+    if (passes) {
+      pixel_buffer(slot.normal_depth, 16);
+      pixel_buffer(slot.ids, 4);
+      pixel_buffer(slot.uv, 8);
     }
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
@@ -148,17 +265,35 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
 
 Bounds Renderer::bounds(const Pose& pose) {
   skinner_.submit(pose);
+  ++skinning_passes_;
   skinner_.retrieve(scratch_positions_, scratch_normals_);
   Bounds bounds;
   for (const glm::vec3& p : scratch_positions_) bounds.add(glm::dvec3(p));
   return bounds;
 }
 
-void Renderer::submit(const Pose& pose, const Camera& camera) {
+void Renderer::submit(const Pose& pose, const std::vector<Camera>& cameras) {
   if (in_flight_ == kFramesInFlight)
     throw std::logic_error("Renderer::submit with every readback in flight");
+  if (cameras.empty() || static_cast<int>(cameras.size()) > views_)
+    throw std::logic_error("Renderer::submit with more cameras than RenderSettings::views");
   skinner_.submit(pose);
+  ++skinning_passes_;
   const GpuSkinner::Output skinned = skinner_.oldest_output();
+  for (size_t c = 0; c < cameras.size(); ++c)
+    draw_view(cameras[c], skinned.positions, skinned.normals,
+              next_readback_ * views_ + static_cast<int>(c));
+  skinner_.discard();
+  cameras_in_slot_[next_readback_] = static_cast<int>(cameras.size());
+  done_[next_readback_].insert();
+  glFlush();
+  SKINBAKE_GL_CHECK("rendering a frame");
+  next_readback_ = (next_readback_ + 1) % kFramesInFlight;
+  ++in_flight_;
+}
+
+void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot_index) {
+  const bool passes = settings_.passes.any();
   const int w = settings_.width, h = settings_.height;
   const double aspect = static_cast<double>(w) / h;
   const glm::mat4 view = glm::mat4(camera.view());
@@ -174,8 +309,14 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
   const glm::vec4 bg(glm::vec3(settings_.background) * settings_.background.a,
                      settings_.background.a);
   glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
-  const float no_distance[4] = {0, 0, 0, 0};
-  glClearBufferfv(GL_COLOR, 1, no_distance);
+  const float zeros[4] = {0, 0, 0, 0};
+  glClearBufferfv(GL_COLOR, 1, zeros);
+  if (passes) {
+    const GLuint no_ids[4] = {0, 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 2, zeros);
+    glClearBufferuiv(GL_COLOR, 3, no_ids);
+    glClearBufferfv(GL_COLOR, 4, zeros);
+  }
   glClear(GL_DEPTH_BUFFER_BIT);
 
   glUseProgram(program_.id());
@@ -189,15 +330,17 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
   const GLint factor_location = glGetUniformLocation(program_.id(), "u_base_color_factor");
   const GLint has_texture_location = glGetUniformLocation(program_.id(), "u_has_texture");
   const GLint map_weight_location = glGetUniformLocation(program_.id(), "u_map_weight");
+  const GLint mesh_id_location = glGetUniformLocation(program_.id(), "u_mesh_id");
   glUniform1i(glGetUniformLocation(program_.id(), "u_contours"), settings_.contours);
   glBindVertexArray(vao_.id());
-  for (const MeshDraw& draw : draws_) {
+  for (size_t m = 0; m < draws_.size(); ++m) {
+    const MeshDraw& draw = draws_[m];
     if (draw.triangles == 0) continue;
     const auto offset = reinterpret_cast<const void*>(draw.first_vertex * 12);
-    glBindBuffer(GL_ARRAY_BUFFER, skinned.positions);
+    glBindBuffer(GL_ARRAY_BUFFER, positions);
     glVertexAttribPointer(kPosition, 3, GL_FLOAT, GL_FALSE, 0, offset);
     glEnableVertexAttribArray(kPosition);
-    glBindBuffer(GL_ARRAY_BUFFER, skinned.normals);
+    glBindBuffer(GL_ARRAY_BUFFER, normals);
     glVertexAttribPointer(kNormal, 3, GL_FLOAT, GL_FALSE, 0, offset);
     glEnableVertexAttribArray(kNormal);
     if (draw.uvs.id()) {
@@ -216,6 +359,22 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
       glDisableVertexAttribArray(kColor);
       glVertexAttrib4f(kColor, 1.0f, 1.0f, 1.0f, 1.0f);
     }
+    if (passes) {
+      if (draw.joint_ids.id()) {
+        glBindBuffer(GL_ARRAY_BUFFER, draw.joint_ids.id());
+        glVertexAttribIPointer(kJointIds, 4, GL_UNSIGNED_INT, 0, nullptr);
+        glEnableVertexAttribArray(kJointIds);
+        glBindBuffer(GL_ARRAY_BUFFER, draw.joint_weights.id());
+        glVertexAttribPointer(kJointWeights, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glEnableVertexAttribArray(kJointWeights);
+      } else {  // rigid: one joint (or none) for the whole mesh
+        glDisableVertexAttribArray(kJointIds);
+        glVertexAttribI4ui(kJointIds, draw.rigid_joint, 0, 0, 0);
+        glDisableVertexAttribArray(kJointWeights);
+        glVertexAttrib4f(kJointWeights, 1.0f, 0.0f, 0.0f, 0.0f);
+      }
+      glUniform1ui(mesh_id_location, static_cast<GLuint>(m + 1));
+    }
     glUniform4fv(factor_location, 1, glm::value_ptr(draw.factor));
     glUniform1i(has_texture_location, draw.texture >= 0);
     glUniform1i(map_weight_location, draw.map_weight);
@@ -226,7 +385,6 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
                    nullptr);
   }
   glBindVertexArray(0);
-  skinner_.discard();
 
   if (samples_ > 1) {  // resolve both colour attachments
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
@@ -239,57 +397,126 @@ void Renderer::submit(const Pose& pose, const Camera& camera) {
       glDrawBuffers(2, draw_buffers);
       glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
-    const GLenum both[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-    glDrawBuffers(2, both);
+    set_draw_buffers(2);
+    if (passes) {  // sample 0 of each pass, by pass_resolve.frag
+      glBindFramebuffer(GL_FRAMEBUFFER, pass_fbo_.id());
+      glDisable(GL_DEPTH_TEST);
+      glUseProgram(pass_resolve_program_.id());
+      const GLuint textures[] = {ms_normal_depth_.id(), ms_ids_.id(), ms_uv_.id()};
+      const char* names[] = {"u_normal_depth", "u_ids", "u_uv"};
+      for (int i = 0; i < 3; ++i) {
+        glActiveTexture(GL_TEXTURE1 + i);
+        glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, textures[i]);
+        glUniform1i(glGetUniformLocation(pass_resolve_program_.id(), names[i]), 1 + i);
+      }
+      glBindVertexArray(resolve_vao_.id());
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      glBindVertexArray(0);
+      glActiveTexture(GL_TEXTURE0);
+    }
   }
 
   // Start the readback into this slot's pixel buffers; retrieve() waits for it, so the next
   // frame can be drawn meanwhile.
-  Readback& slot = readbacks_[next_readback_];
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_.id());
+  Readback& slot = readbacks_[slot_index];
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glBindBuffer(GL_PIXEL_PACK_BUFFER, slot.color.id());
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, nullptr);
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glBindBuffer(GL_PIXEL_PACK_BUFFER, slot.distance.id());
-  glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, nullptr);
+  auto read = [&](GLuint fbo, GLenum attachment, GLuint buffer, GLenum format, GLenum type) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    glReadBuffer(attachment);
+    glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
+    glReadPixels(0, 0, w, h, format, type, nullptr);
+  };
+  read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT0, slot.color.id(), GL_RGBA, GL_FLOAT);
+  read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
+  if (passes) {
+    const GLuint fbo = samples_ > 1 ? pass_fbo_.id() : resolve_fbo_.id();
+    const GLenum first = samples_ > 1 ? GL_COLOR_ATTACHMENT0 : GL_COLOR_ATTACHMENT2;
+    read(fbo, first, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
+    read(fbo, first + 1, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
+    read(fbo, first + 2, slot.uv.id(), GL_RG, GL_FLOAT);
+  }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
-  slot.done.insert();
-  glFlush();
-  SKINBAKE_GL_CHECK("rendering a frame");
-  next_readback_ = (next_readback_ + 1) % kFramesInFlight;
-  ++in_flight_;
 }
 
-Image Renderer::retrieve() {
+namespace {
+
+// Copies a pixel buffer of `channels` values of T per pixel, GL's bottom-to-top rows, into
+// `out` top to bottom.
+template <typename T>
+void copy_rows(GLuint buffer, int w, int h, size_t channels, T* out) {
+  const size_t pixels = static_cast<size_t>(w) * h;
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
+  const auto* data = static_cast<const T*>(
+      glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0,
+                       static_cast<GLsizeiptr>(pixels * channels * sizeof(T)), GL_MAP_READ_BIT));
+  if (!data) throw GlContextError("cannot map the pixel buffer for readback");
+  for (int y = 0; y < h; ++y)
+    std::copy_n(data + static_cast<size_t>(h - 1 - y) * w * channels,
+                static_cast<size_t>(w) * channels, out + static_cast<size_t>(y) * w * channels);
+  glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
+}
+
+// The planes `set` asks for out of the interleaved targets.
+PassPlanes split_passes(const PassSet& set, int w, int h, const std::vector<float>& normal_depth,
+                        const std::vector<std::uint16_t>& ids, std::vector<float> uv) {
+  const size_t pixels = static_cast<size_t>(w) * h;
+  PassPlanes planes;
+  planes.width = w;
+  planes.height = h;
+  if (set.depth) planes.depth.resize(pixels);
+  if (set.normal) planes.normal.resize(pixels * 3);
+  if (set.joint) planes.joint.resize(pixels);
+  if (set.mesh) planes.mesh.resize(pixels);
+  for (size_t p = 0; p < pixels; ++p) {
+    if (set.depth) planes.depth[p] = normal_depth[p * 4 + 3];
+    if (set.normal)
+      for (int c = 0; c < 3; ++c) planes.normal[p * 3 + c] = normal_depth[p * 4 + c];
+    if (set.joint) planes.joint[p] = ids[p * 2];
+    if (set.mesh) planes.mesh[p] = ids[p * 2 + 1];
+  }
+  if (set.uv) planes.uv = std::move(uv);
+  return planes;
+}
+
+}  // namespace
+
+std::vector<Image> Renderer::retrieve_views(std::vector<PassPlanes>* passes) {
   if (in_flight_ == 0) throw std::logic_error("Renderer::retrieve with nothing in flight");
-  Readback& slot = readbacks_[(next_readback_ + kFramesInFlight - in_flight_) % kFramesInFlight];
-  slot.done.wait();
+  const int frame_slot = (next_readback_ + kFramesInFlight - in_flight_) % kFramesInFlight;
+  done_[frame_slot].wait();
   const int w = settings_.width, h = settings_.height;
   const size_t pixels = static_cast<size_t>(w) * h;
-  Image image;
-  image.width = w;
-  image.height = h;
-  image.rgba.resize(pixels * 4);
-  image.depth.resize(pixels);
-  // GL rows run bottom to top; images top to bottom.
-  auto copy_rows = [&](GLuint buffer, size_t channels, float* out) {
-    glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
-    const auto* data = static_cast<const float*>(glMapBufferRange(
-        GL_PIXEL_PACK_BUFFER, 0, static_cast<GLsizeiptr>(pixels * channels * 4), GL_MAP_READ_BIT));
-    if (!data) throw GlContextError("cannot map the pixel buffer for readback");
-    for (int y = 0; y < h; ++y)
-      std::copy_n(data + static_cast<size_t>(h - 1 - y) * w * channels,
-                  static_cast<size_t>(w) * channels, out + static_cast<size_t>(y) * w * channels);
-    glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
-  };
-  copy_rows(slot.color.id(), 4, image.rgba.data());
-  copy_rows(slot.distance.id(), 1, image.depth.data());
+  std::vector<Image> images;
+  if (passes) passes->clear();
+  for (int c = 0; c < cameras_in_slot_[frame_slot]; ++c) {
+    const Readback& slot = readbacks_[frame_slot * views_ + c];
+    Image& image = images.emplace_back();
+    image.width = w;
+    image.height = h;
+    image.rgba.resize(pixels * 4);
+    image.depth.resize(pixels);
+    copy_rows(slot.color.id(), w, h, 4, image.rgba.data());
+    copy_rows(slot.distance.id(), w, h, 1, image.depth.data());
+    if (passes && settings_.passes.any()) {
+      std::vector<float> normal_depth(pixels * 4), uv(pixels * 2);
+      std::vector<std::uint16_t> ids(pixels * 2);
+      copy_rows(slot.normal_depth.id(), w, h, 4, normal_depth.data());
+      copy_rows(slot.ids.id(), w, h, 2, ids.data());
+      copy_rows(slot.uv.id(), w, h, 2, uv.data());
+      passes->push_back(split_passes(settings_.passes, w, h, normal_depth, ids, std::move(uv)));
+    }
+  }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
   SKINBAKE_GL_CHECK("reading a frame back");
   --in_flight_;
-  return image;
+  return images;
+}
+
+Image Renderer::retrieve(PassPlanes* passes) {
+  std::vector<PassPlanes> planes;
+  std::vector<Image> images = retrieve_views(passes ? &planes : nullptr);
+  if (passes && !planes.empty()) *passes = std::move(planes.front());
+  return std::move(images.front());
 }
 
 }  // namespace skinbake

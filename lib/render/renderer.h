@@ -1,9 +1,12 @@
 // Offscreen rendering of a posed scene: skin on the GPU (GpuSkinner's transform feedback), draw
 // the skinned vertices straight from its buffers into a multisampled framebuffer, resolve, and
-// read back a linear float image. Needs a current GL context that outlives the renderer.
+// read back a linear float image, and with RenderSettings::passes the render passes of the same
+// draw (render/passes.h). One skinning serves every camera of a frame. Needs a current GL
+// context that outlives the renderer.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <vector>
 
@@ -11,6 +14,7 @@
 #include "gl/gl_objects.h"
 #include "image/image.h"
 #include "render/camera.h"
+#include "render/passes.h"
 #include "skin/gpu_skinner.h"
 
 namespace skinbake {
@@ -33,6 +37,10 @@ struct RenderSettings {
   std::vector<bool> map_weight;
   // With map_weight: iso-lines every 1 / contours of the weight, 2-4 pixels wide (0: none).
   int contours = 0;
+  // Render passes drawn with the colour (multiple render targets). With MSAA they hold each
+  // pixel's first sample, never a mean of samples.
+  PassSet passes;
+  int views = 1;  // the most cameras one submit() draws
 };
 
 class Renderer {
@@ -44,22 +52,28 @@ class Renderer {
   // World-space bounds of every mesh at `pose` (from the GPU-skinned vertices).
   Bounds bounds(const Pose& pose);
 
-  // Draws the scene at `pose` seen by `camera` and starts reading it back into a pixel buffer
-  // object; at most kFramesInFlight frames may be queued before retrieve().
-  void submit(const Pose& pose, const Camera& camera);
-  // Waits for the oldest queued frame and returns it; depth holds eye-space distance (0 where
-  // nothing was drawn).
-  Image retrieve();
+  // Skins the scene once at `pose`, draws it seen by each of `cameras` (at most
+  // RenderSettings::views) and starts reading the images back into pixel buffer objects; at most
+  // kFramesInFlight frames may be queued before retrieve().
+  void submit(const Pose& pose, const std::vector<Camera>& cameras);
+  void submit(const Pose& pose, const Camera& camera) { submit(pose, std::vector{camera}); }
+  // Waits for the oldest queued frame and returns its images, one per camera; depth holds
+  // eye-space distance (0 where nothing was drawn). With passes, `passes` gets one PassPlanes
+  // per camera.
+  std::vector<Image> retrieve_views(std::vector<PassPlanes>* passes = nullptr);
+  Image retrieve(PassPlanes* passes = nullptr);  // a frame submitted with one camera
   int in_flight() const { return in_flight_; }
   static constexpr int kFramesInFlight = 2;
 
   // submit() then retrieve(): one frame, no overlap.
-  Image render(const Pose& pose, const Camera& camera) {
+  Image render(const Pose& pose, const Camera& camera, PassPlanes* passes = nullptr) {
     submit(pose, camera);
-    return retrieve();
+    return retrieve(passes);
   }
 
   int samples() const { return samples_; }
+  // How many times the scene was skinned on the GPU (bounds() and submit() each count one).
+  int skinning_passes() const { return skinning_passes_; }
 
  private:
   struct MeshDraw {
@@ -67,25 +81,36 @@ class Renderer {
     gl::Buffer indices, uvs, colors;
     int texture = -1;  // index into textures_, -1 none
     glm::vec4 factor{1.0f};
-    bool map_weight = false;  // RenderSettings::map_weight
+    bool map_weight = false;              // RenderSettings::map_weight
+    gl::Buffer joint_ids, joint_weights;  // passes: VertexJoints, skinned meshes only
+    std::uint32_t rigid_joint = 0;        // passes: the id of a rigid mesh's node
   };
+  void draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot);
   const Scene& scene_;
   RenderSettings settings_;
   GpuSkinner skinner_;
   std::vector<MeshDraw> draws_;
   std::map<int, gl::Texture> textures_;  // by scene image index
-  gl::Program program_;
-  gl::VertexArray vao_;
+  gl::Program program_, pass_resolve_program_;
+  gl::VertexArray vao_, resolve_vao_;
   gl::Framebuffer msaa_fbo_, resolve_fbo_;
   gl::Renderbuffer msaa_color_, msaa_distance_, msaa_depth_, resolve_color_, resolve_distance_,
       resolve_depth_;
-  int samples_ = 1;
+  // Passes: the draw's targets (multisampled textures with MSAA, read through
+  // pass_resolve_program_; else renderbuffers on resolve_fbo_) and the resolved planes.
+  gl::Texture ms_normal_depth_, ms_ids_, ms_uv_;
+  gl::Framebuffer pass_fbo_;
+  gl::Renderbuffer pass_normal_depth_, pass_ids_, pass_uv_;
+  int samples_ = 1, views_ = 1;
   struct Readback {
-    gl::Buffer color, distance;  // pixel buffer objects
-    gl::Fence done;
+    gl::Buffer color, distance;        // pixel buffer objects
+    gl::Buffer normal_depth, ids, uv;  // passes
   };
-  std::array<Readback, kFramesInFlight> readbacks_;
-  int next_readback_ = 0, in_flight_ = 0;
+  // kFramesInFlight frames of `views_` cameras each: readbacks_[frame slot * views_ + camera].
+  std::vector<Readback> readbacks_;
+  std::array<gl::Fence, kFramesInFlight> done_;
+  std::array<int, kFramesInFlight> cameras_in_slot_{};
+  int next_readback_ = 0, in_flight_ = 0, skinning_passes_ = 0;
   std::vector<glm::vec3> scratch_positions_, scratch_normals_;
 };
 

@@ -221,5 +221,78 @@ TEST(CliAnnotations, OrbitTurnsAtItsRateAndJitterIsDeterministicPerSeed) {
       run_skinbake({"render", kTube, (dir / "x").string(), "--camera-jitter", "-1"}).exit_code, 2);
 }
 
+TEST(CliAnnotations, TheMixamoMappingGivesCoco17KeypointsOnAMixamoRig) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  test::TempDir dir;
+  const std::string trooper =
+      (test::shared_assets() / "collada/stormtrooper/stormtrooper.dae").string();
+  const std::string mapping =
+      "@" + (test::source_dir() / "examples/keypoints/mixamo_coco17.json").string();
+  const auto r = run_skinbake({"render", trooper, (dir / "f").string(), "--size", "128x128",
+                               "--frames", "0-3", "--keypoint-joints", mapping, "--annotations",
+                               "--coco", (dir / "coco.json").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The rig (joints named mixamorig_*) has no eye joints: a warning names them.
+  EXPECT_NE(r.err.find("left_eye (LeftEye), right_eye (RightEye)"), std::string::npos) << r.err;
+  const json coco = read_json(dir / "coco.json");
+  const json& category = coco["categories"][0];
+  ASSERT_EQ(category["keypoints"].size(), 17u);
+  EXPECT_EQ(category["keypoints"][0], "nose");
+  EXPECT_EQ(category["keypoints"][16], "right_ankle");
+  EXPECT_EQ(category["skeleton"].size(), 19u);  // COCO's own person skeleton
+  EXPECT_EQ(category["skeleton"][0], json({16, 14}));
+  // Each mapped keypoint is its joint; unmapped ones (nose, eyes, ears) are v = 0, no position.
+  Diagnostics diagnostics;
+  const Scene scene = load_scene(trooper, diagnostics);
+  const std::vector<glm::dmat4> globals =
+      global_matrices(scene, sample_clip(scene, scene.clips[0], 2 / 30.0));
+  const json labels = read_json(dir / "f/annotations/frame_0002.json");
+  std::map<std::string, std::string> joint_of = {{"left_shoulder", "mixamorig_LeftArm"},
+                                                 {"right_knee", "mixamorig_RightLeg"},
+                                                 {"left_ankle", "mixamorig_LeftFoot"}};
+  for (const json& k : labels["keypoints"]) {
+    const std::string name = k["name"];
+    if (name == "nose" || name.find("eye") != std::string::npos ||
+        name.find("ear") != std::string::npos) {
+      EXPECT_EQ(k["visibility"], 0) << name;
+      EXPECT_TRUE(k["world"].is_null()) << name;
+      continue;
+    }
+    ASSERT_FALSE(k["world"].is_null()) << name;
+    if (!joint_of.count(name)) continue;
+    int node = -1;
+    for (size_t n = 0; n < scene.nodes.size(); ++n)
+      if (scene.nodes[n].name == joint_of[name]) node = static_cast<int>(n);
+    ASSERT_GE(node, 0) << joint_of[name];
+    const glm::dvec3 world(k["world"][0], k["world"][1], k["world"][2]);
+    EXPECT_NEAR(glm::length(world - glm::dvec3(globals[node][3])), 0.0, 1e-9) << name;
+  }
+  const fs::path python = fs::path(SKINBAKE_TEST_VENV) / "bin/python";
+  if (!fs::exists(python)) GTEST_SKIP() << "pycocotools: no test venv at " << SKINBAKE_TEST_VENV;
+  const auto check = test::run_command(
+      {python.string(), (test::source_dir() / "tests/e2e/coco_read_back.py").string(),
+       (dir / "coco.json").string(), "4", "17"});
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
+TEST(CliAnnotations, ABrokenKeypointMappingIsExitTwoNamingIt) {
+  test::TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"[", "is not JSON"},
+      {R"({"keypoints": [{"name": "a"}]})", "keypoints[0] is not"},
+      {R"({"keypoints": [{"name": "a", "joint": "root"}], "skeleton": [[1, 2]]})",
+       "skeleton[0] is not a pair of keypoint numbers 1..1"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const fs::path file = dir / fmt::format("map{}.json", i);
+    test::write_file(file, cases[i].first);
+    const auto r = run_skinbake({"render", kTube, (dir / "out").string(), "--keypoint-joints",
+                                 "@" + file.string(), "--annotations", "--quiet"});
+    EXPECT_EQ(r.exit_code, 2) << cases[i].first;
+    EXPECT_NE(r.err.find(cases[i].second), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
+  }
+}
+
 }  // namespace
 }  // namespace skinbake

@@ -16,62 +16,16 @@
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 #include "support/test_paths.h"
+#include "support/weights_rig.h"
 
 namespace skinbake {
 namespace {
 
 using test::run_skinbake;
 
-// Triangle centres (x) and their weights. A: all on joint 0. B: half on joint 1, in slot 2.
-// C: all on joint 1, in slot 3. D: weights summing to 0.3 (unnormalized) on joint 0.
-const float kCentres[4] = {-3.0f, -1.0f, 1.0f, 3.0f};
-
-// Writes a glTF with joints "root" and "child" (its child) and one mesh node `name` skinned to
-// them, with these per-vertex attributes and triangles.
-std::string write_two_joint_mesh(const std::filesystem::path& path, const std::string& name,
-                                 const std::vector<glm::vec3>& positions,
-                                 const std::vector<glm::u8vec4>& joints,
-                                 const std::vector<glm::vec4>& weights,
-                                 const std::vector<std::uint32_t>& indices) {
-  authoring::GltfBuilder b;
-  const int root = b.add_node("root");
-  const int child = b.add_node("child", root);
-  tinygltf::Skin skin;
-  skin.joints = {root, child};
-  b.model.skins.push_back(skin);
-  tinygltf::Primitive prim;
-  prim.attributes["POSITION"] = b.add_vec3(positions, true);
-  prim.attributes["JOINTS_0"] = b.add_joints_u8(joints);
-  prim.attributes["WEIGHTS_0"] = b.add_vec4(weights);
-  prim.indices = b.add_indices(indices);
-  tinygltf::Mesh mesh;
-  mesh.primitives.push_back(prim);
-  b.model.meshes.push_back(mesh);
-  const int node = b.add_node(name);
-  b.model.nodes[node].mesh = 0;
-  b.model.nodes[node].skin = 0;
-  b.write(path.string());
-  return path.string();
-}
-
-std::string write_rig(const std::filesystem::path& path) {
-  std::vector<glm::vec3> positions;
-  std::vector<glm::u8vec4> joints;
-  std::vector<glm::vec4> weights;
-  const glm::u8vec4 triangle_joints[4] = {{0, 0, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}, {0, 0, 0, 0}};
-  const glm::vec4 triangle_weights[4] = {
-      {1, 0, 0, 0}, {0.5f, 0, 0.5f, 0}, {0, 0, 0, 1}, {0.3f, 0, 0, 0}};
-  for (int t = 0; t < 4; ++t) {
-    for (const glm::vec2& corner :
-         {glm::vec2(-0.8f, -0.8f), glm::vec2(0.8f, -0.8f), glm::vec2(0.0f, 0.8f)}) {
-      positions.emplace_back(kCentres[t] + corner.x, corner.y, 0.0f);
-      joints.push_back(triangle_joints[t]);
-      weights.push_back(triangle_weights[t]);
-    }
-  }
-  return write_two_joint_mesh(path, "triangles", positions, joints, weights,
-                              {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
-}
+using test::kCentres;
+using test::write_rig;
+using test::write_two_joint_mesh;
 
 // The sRGB colour of the image at the projection of world point p (manifest camera, square image).
 glm::vec3 colour_at(const std::filesystem::path& dir, const std::string& file, glm::dvec3 p) {

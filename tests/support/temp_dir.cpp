@@ -27,4 +27,10 @@ std::string read_file(const std::filesystem::path& path) {
   return s.str();
 }
 
+void write_file(const std::filesystem::path& path, const std::string& content) {
+  std::ofstream out(path, std::ios::binary);
+  out << content;
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
+}
+
 }  // namespace skinbake::test

@@ -21,5 +21,7 @@ class TempDir {
 
 // The whole content of a file ("" when it cannot be read).
 std::string read_file(const std::filesystem::path& path);
+// Writes `content` to `path`, replacing it; throws std::runtime_error when it cannot.
+void write_file(const std::filesystem::path& path, const std::string& content);
 
 }  // namespace skinbake::test

@@ -1,0 +1,30 @@
+// The hand-built weights rig several end-to-end tests draw (weights, render passes): four
+// separate triangles facing +Z, each with one set of weights on all three corners.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace skinbake::test {
+
+// Triangle centres (x) and their weights. A: all on joint 0. B: half on joint 1, in slot 2.
+// C: all on joint 1, in slot 3. D: weights summing to 0.3 (unnormalized) on joint 0.
+// Each triangle spans x = centre -0.8 .. +0.8, y = -0.8 .. 0.8, at z = 0.
+inline constexpr float kCentres[4] = {-3.0f, -1.0f, 1.0f, 3.0f};
+
+// Writes a glTF with joints "root" and "child" (its child) and one mesh node `name` skinned to
+// them, with these per-vertex attributes and triangles. Returns the path.
+std::string write_two_joint_mesh(const std::filesystem::path& path, const std::string& name,
+                                 const std::vector<glm::vec3>& positions,
+                                 const std::vector<glm::u8vec4>& joints,
+                                 const std::vector<glm::vec4>& weights,
+                                 const std::vector<std::uint32_t>& indices);
+
+// The four-triangle rig above, as mesh "triangles".
+std::string write_rig(const std::filesystem::path& path);
+
+}  // namespace skinbake::test
