@@ -27,6 +27,7 @@ add_library(skinbake_lib STATIC
   core/memory_budget.cpp
   core/thread_pool.cpp
   core/sha256.cpp
+  core/json_file.cpp
   core/stop_signal.cpp
   jobs/batch.cpp
   vat/vat.cpp

@@ -9,6 +9,7 @@
 
 #include "cache/cache_reader.h"
 #include "core/error.h"
+#include "core/json_file.h"
 #include "image/image_io.h"
 
 namespace skinbake {
@@ -172,13 +173,7 @@ bool json_close(const nlohmann::json& a, const nlohmann::json& b) {
 void diff_manifest(FileDiff& d, const std::filesystem::path& expected,
                    const std::filesystem::path& actual) {
   d.kind = "manifest";
-  auto load = [](const std::filesystem::path& p) {
-    std::ifstream in(p);
-    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_discarded()) throw InputError(fmt::format("{}: not valid JSON", p.string()));
-    return j;
-  };
-  nlohmann::json a = load(expected), b = load(actual);
+  nlohmann::json a = read_json_file(expected), b = read_json_file(actual);
   // Each frame's file size and hash (for --resume) follow the pixels, which the images' own
   // comparison judges with its tolerances: they are not manifest fields to match exactly.
   for (nlohmann::json* manifest : {&a, &b})

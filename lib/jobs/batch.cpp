@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_file.h"
 
 namespace skinbake {
 namespace {
@@ -108,10 +109,7 @@ std::vector<std::string> option_args(const json& options, const fs::path& file,
 }  // namespace
 
 std::vector<BatchTask> read_batch(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot be read", path.string()));
-  const json root = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (root.is_discarded()) bad(path, "(file)", "is not valid JSON");
+  const json root = read_json_file(path);
   if (!root.is_object() || !root.contains("jobs") || !root["jobs"].is_array())
     bad(path, "(file)", "must be an object with a \"jobs\" list (README, \"Batches\")");
   if (root.contains("schema") && root["schema"] != "skinbake-batch/1")

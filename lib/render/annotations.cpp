@@ -2,13 +2,13 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/json_file.h"
 #include "render/passes.h"
 
 namespace skinbake {
@@ -27,10 +27,7 @@ int find_joint_node(const Scene& scene, const std::string& name) {
 std::vector<Keypoint> read_keypoint_map(const Scene& scene, const std::filesystem::path& path,
                                         std::vector<std::array<int, 2>>& skeleton,
                                         Diagnostics& diagnostics) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot be opened", path.string()));
-  const nlohmann::json map = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (map.is_discarded()) throw InputError(fmt::format("{}: is not JSON", path.string()));
+  const nlohmann::json map = read_json_file(path);
   if (!map.is_object() || !map.contains("keypoints") || !map["keypoints"].is_array() ||
       map["keypoints"].empty())
     throw InputError(fmt::format("{}: has no \"keypoints\" list", path.string()));

@@ -1,6 +1,5 @@
 #include "render/camera_rig.h"
 
-#include <fstream>
 #include <regex>
 #include <set>
 
@@ -8,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_file.h"
 
 namespace skinbake {
 
@@ -26,10 +26,7 @@ glm::dvec3 read_vec3(const nlohmann::json& entry, const char* key, const std::st
 }  // namespace
 
 std::vector<CameraSpec> read_camera_rig(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(fmt::format("{}: cannot be opened", path.string()));
-  const nlohmann::json rig = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (rig.is_discarded()) throw InputError(fmt::format("{}: is not JSON", path.string()));
+  const nlohmann::json rig = read_json_file(path);
   if (!rig.is_object() || !rig.contains("cameras") || !rig["cameras"].is_array() ||
       rig["cameras"].empty())
     throw InputError(fmt::format("{}: has no \"cameras\" list", path.string()));

@@ -278,7 +278,7 @@ TEST(CliAnnotations, TheMixamoMappingGivesCoco17KeypointsOnAMixamoRig) {
 TEST(CliAnnotations, ABrokenKeypointMappingIsExitTwoNamingIt) {
   test::TempDir dir;
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"[", "is not JSON"},
+      {"[", "is not valid JSON"},
       {R"({"keypoints": [{"name": "a"}]})", "keypoints[0] is not"},
       {R"({"keypoints": [{"name": "a", "joint": "root"}], "skeleton": [[1, 2]]})",
        "skeleton[0] is not a pair of keypoint numbers 1..1"},

@@ -96,7 +96,7 @@ TEST(CliCameras, ThreeCamerasSkinEachFrameOnceAndEqualThreeSingleRuns) {
 TEST(CliCameras, BadCameraFilesAreExitTwoNamingTheEntry) {
   test::TempDir dir;
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"{", "is not JSON"},
+      {"{", "is not valid JSON"},
       {R"({"cameras": []})", "has no \"cameras\" list"},
       {R"({"cameras": [{"name": "a", "view": "front"}, {"name": "a", "view": "top"}]})",
        "cameras[1]: name 'a' is used twice"},

@@ -129,23 +129,10 @@ TEST(CliPasses, DepthNormalAndUvOnAKnownPlaneMatchTheRayIntersection) {
                            worst_depth, worst_normal, worst_uv, on_plane);
 }
 
-// The pass's value at world point p through the manifest's camera.
-float pass_at(const fs::path& dir, const test::ReadImage& image, glm::dvec3 p) {
-  const json camera = read_json(dir / "manifest.json")["camera"];
-  auto vec = [](const json& j) { return glm::dvec3(j[0], j[1], j[2]); };
-  const glm::dmat4 view =
-      glm::lookAt(vec(camera["position"]), vec(camera["target"]), vec(camera["up"]));
-  const glm::dmat4 projection = glm::perspective(glm::radians(camera["fov_y"].get<double>()),
-                                                 double(image.width) / image.height, 0.01, 1000.0);
-  const glm::dvec4 clip = projection * view * glm::dvec4(p, 1.0);
-  const int x = static_cast<int>((clip.x / clip.w * 0.5 + 0.5) * image.width);
-  const int y = static_cast<int>((0.5 - clip.y / clip.w * 0.5) * image.height);
-  return image.at(x, y, 0);
-}
-
 int id_at(const fs::path& dir, const std::string& file, glm::dvec3 p) {
   const test::ReadImage image = test::read_image(dir / file, true);
-  return static_cast<int>(std::lround(pass_at(dir, image, p) * 65535));
+  const glm::ivec2 at = test::manifest_pixel(dir, image.width, image.height, p);
+  return static_cast<int>(std::lround(image.at(at.x, at.y, 0) * 65535));
 }
 
 std::set<int> ids_in(const fs::path& file) {

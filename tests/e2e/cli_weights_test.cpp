@@ -29,20 +29,9 @@ using test::write_two_joint_mesh;
 
 // The sRGB colour of the image at the projection of world point p (manifest camera, square image).
 glm::vec3 colour_at(const std::filesystem::path& dir, const std::string& file, glm::dvec3 p) {
-  const nlohmann::json camera =
-      nlohmann::json::parse(test::read_file(dir / "manifest.json"))["camera"];
-  auto vec = [](const nlohmann::json& j) {
-    return glm::dvec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
-  };
   const test::ReadImage image = test::read_image(dir / file);
-  const glm::dmat4 view =
-      glm::lookAt(vec(camera["position"]), vec(camera["target"]), vec(camera["up"]));
-  const glm::dmat4 projection = glm::perspective(glm::radians(camera["fov_y"].get<double>()),
-                                                 double(image.width) / image.height, 0.01, 1000.0);
-  const glm::dvec4 clip = projection * view * glm::dvec4(p, 1.0);
-  const int x = static_cast<int>((clip.x / clip.w * 0.5 + 0.5) * image.width);
-  const int y = static_cast<int>((0.5 - clip.y / clip.w * 0.5) * image.height);
-  return {image.at(x, y, 0), image.at(x, y, 1), image.at(x, y, 2)};
+  const glm::ivec2 at = test::manifest_pixel(dir, image.width, image.height, p);
+  return {image.at(at.x, at.y, 0), image.at(at.x, at.y, 1), image.at(at.x, at.y, 2)};
 }
 
 void expect_colour(glm::vec3 actual, glm::vec3 expected, const std::string& what) {

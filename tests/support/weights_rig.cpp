@@ -1,6 +1,10 @@
 #include "support/weights_rig.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+
 #include "gltf_builder.h"
+#include "support/temp_dir.h"
 
 namespace skinbake::test {
 
@@ -47,6 +51,20 @@ std::string write_rig(const std::filesystem::path& path) {
   }
   return write_two_joint_mesh(path, "triangles", positions, joints, weights,
                               {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+}
+
+glm::ivec2 manifest_pixel(const std::filesystem::path& dir, int width, int height, glm::dvec3 p) {
+  const nlohmann::json camera = nlohmann::json::parse(read_file(dir / "manifest.json"))["camera"];
+  auto vec = [](const nlohmann::json& j) {
+    return glm::dvec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+  };
+  const glm::dmat4 view =
+      glm::lookAt(vec(camera["position"]), vec(camera["target"]), vec(camera["up"]));
+  const glm::dmat4 projection = glm::perspective(glm::radians(camera["fov_y"].get<double>()),
+                                                 double(width) / height, 0.01, 1000.0);
+  const glm::dvec4 clip = projection * view * glm::dvec4(p, 1.0);
+  return {static_cast<int>((clip.x / clip.w * 0.5 + 0.5) * width),
+          static_cast<int>((0.5 - clip.y / clip.w * 0.5) * height)};
 }
 
 }  // namespace skinbake::test

@@ -27,4 +27,8 @@ std::string write_two_joint_mesh(const std::filesystem::path& path, const std::s
 // The four-triangle rig above, as mesh "triangles".
 std::string write_rig(const std::filesystem::path& path);
 
+// The pixel (x right, y down) of world point `p` in a width x height frame of the render whose
+// manifest.json is in `dir` (its camera rebuilt with GLM, independently of the renderer).
+glm::ivec2 manifest_pixel(const std::filesystem::path& dir, int width, int height, glm::dvec3 p);
+
 }  // namespace skinbake::test
