@@ -1,5 +1,7 @@
 // skinbake: batch animation baker. Parses the command line, runs one subcommand, and turns
 // every error into one line on stderr and a documented exit code (README, "Exit codes").
+#include <malloc.h>
+
 #include <iostream>
 #include <vector>
 
@@ -13,6 +15,13 @@
 
 int main(int argc, char** argv) {
   using skinbake::ExitCode;
+  // Renders allocate and free megabytes per frame (images, passes, encoder buffers). Past its
+  // default thresholds glibc maps each from the kernel and unmaps it again, so every frame paid
+  // page faults and zeroing again: half the system time of a render with passes. Keeping such
+  // blocks in the heap (up to glibc's 32 MiB limit) reuses them; the bounded queues keep the
+  // heap flat.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"skinbake: headless batch baker for skinned, animated assets (glTF, COLLADA, FBX)"};
   std::vector<skinbake::cli::RunFunction> commands = skinbake::cli::add_commands(app);
 

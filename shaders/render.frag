@@ -11,6 +11,9 @@ in Varyings {
   vec2 uv;
   vec4 color;
   float depth;
+#ifdef SKINBAKE_PASSES
+  vec3 world_normal;
+#endif
 } fs_in;
 
 uniform vec4 u_base_color_factor;
@@ -24,16 +27,17 @@ layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_depth;
 
 #ifdef SKINBAKE_PASSES
-in PassFragment {
-  flat uvec4 ids[3];
-  flat vec4 weights[3];
-  vec3 barycentric;
-  vec3 world_normal;
-} fs_pass;
 uniform uint u_mesh_id;  // scene mesh index + 1
 layout(location = 2) out vec4 out_normal_depth;
 layout(location = 3) out uvec2 out_ids;  // joint id, mesh id
 layout(location = 4) out vec2 out_uv;
+
+#ifdef SKINBAKE_JOINT_PASS
+in PassFragment {
+  flat uvec4 ids[3];
+  flat vec4 weights[3];
+  vec3 barycentric;
+} fs_pass;
 
 // The joint with the largest weight interpolated at this fragment among the corners' strongest
 // four (ties: the lower id, so that the answer does not depend on corner order).
@@ -56,9 +60,12 @@ uint dominant_joint() {
   }
   return best;
 }
+#else
+uint dominant_joint() { return 0u; }
+#endif
 
 void write_passes() {
-  vec3 n = length(fs_pass.world_normal) > 0.0 ? normalize(fs_pass.world_normal) : vec3(0.0);
+  vec3 n = length(fs_in.world_normal) > 0.0 ? normalize(fs_in.world_normal) : vec3(0.0);
   if (!gl_FrontFacing) n = -n;  // drawn two-sided: the side the camera sees
   out_normal_depth = vec4(n, fs_in.depth);
   out_ids = uvec2(dominant_joint(), u_mesh_id);

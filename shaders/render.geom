@@ -1,5 +1,5 @@
 #version 330 core
-// Only with render --passes: gives every fragment all three corners' joint influences and its
+// Only with render --passes including joint (SKINBAKE_PASSES and SKINBAKE_JOINT_PASS): gives every fragment all three corners' joint influences and its
 // barycentric position, so that render.frag can take the joint with the largest interpolated
 // weight per pixel (a per-vertex id would jump at the triangle's middle, not where weights cross).
 layout(triangles) in;
@@ -11,6 +11,7 @@ in Varyings {
   vec2 uv;
   vec4 color;
   float depth;
+  vec3 world_normal;
 } gs_in[];
 out Varyings {
   vec3 view_position;
@@ -18,18 +19,17 @@ out Varyings {
   vec2 uv;
   vec4 color;
   float depth;
+  vec3 world_normal;
 } gs_out;
 
 in PassVertex {
   flat uvec4 ids;
   vec4 weights;
-  vec3 world_normal;
 } gs_pass_in[];
 out PassFragment {
   flat uvec4 ids[3];
   flat vec4 weights[3];
   vec3 barycentric;
-  vec3 world_normal;
 } gs_pass;
 
 void main() {
@@ -39,12 +39,12 @@ void main() {
     gs_out.uv = gs_in[corner].uv;
     gs_out.color = gs_in[corner].color;
     gs_out.depth = gs_in[corner].depth;
+    gs_out.world_normal = gs_in[corner].world_normal;
     for (int i = 0; i < 3; ++i) {
       gs_pass.ids[i] = gs_pass_in[i].ids;
       gs_pass.weights[i] = gs_pass_in[i].weights;
     }
     gs_pass.barycentric = vec3(corner == 0, corner == 1, corner == 2);
-    gs_pass.world_normal = gs_pass_in[corner].world_normal;
     gl_Position = gl_in[corner].gl_Position;
     EmitVertex();
   }

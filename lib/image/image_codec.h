@@ -33,6 +33,7 @@ struct EncodeInput {
   enum class Data { kNone, kHalf, kFloat, kUint16 } data = Data::kNone;
   const std::uint16_t* words = nullptr;
   std::vector<std::string> channel_names = {};  // data only; empty: OpenImageIO's defaults
+  std::string exr_compression = "zip";          // data only: OpenImageIO's name[:level]
 };
 
 // What a decoder declares before any pixel is allocated.

@@ -254,7 +254,8 @@ void draw_text(Image& image, int x, int y, const std::string& text, int size, gl
 WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFormat format,
                                int width, int height, int channels,
                                const std::vector<float>& values,
-                               const std::vector<std::string>& channel_names) {
+                               const std::vector<std::string>& channel_names,
+                               const std::string& exr_compression) {
   using Data = EncodeInput::Data;
   EncodeInput input{format == DataTextureFormat::kPng16 ? ImageFormat::kPng : ImageFormat::kExr,
                     width,
@@ -276,6 +277,7 @@ WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFor
     input.floats = nullptr;
   }
   input.channel_names = channel_names;
+  input.exr_compression = exr_compression;
   return encode_and_write(path, input);
 }
 

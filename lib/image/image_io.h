@@ -45,12 +45,14 @@ enum class DataTextureFormat { kExrHalf, kExrFloat, kPng16 };
 
 // Writes a data texture (vertex animation textures, render passes): `values` holds width *
 // height * channels (1 to 4) samples, rows top to bottom, stored with no colour space;
-// `channel_names` (EXR) one per channel, or empty for OpenImageIO's. Atomic, like write_image.
+// `channel_names` (EXR) one per channel, or empty for OpenImageIO's; `exr_compression` as
+// OpenImageIO names it ("zip", "zip:1" for zlib level 1, "rle", ...). Atomic, like write_image.
 // Throws OutputError.
 WrittenFile write_data_texture(const std::filesystem::path& path, DataTextureFormat format,
                                int width, int height, int channels,
                                const std::vector<float>& values,
-                               const std::vector<std::string>& channel_names = {});
+                               const std::vector<std::string>& channel_names = {},
+                               const std::string& exr_compression = "zip");
 
 // Writes one 16-bit grey PNG of `ids` (width * height, rows top to bottom) as they are: ID
 // passes, where every value is a label and none is a colour. Atomic. Throws OutputError.

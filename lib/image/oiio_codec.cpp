@@ -88,7 +88,7 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
     OIIO::ImageSpec spec(input.width, input.height, input.channels, type);
     spec.alpha_channel = -1;
     if (!input.channel_names.empty()) spec.channelnames = input.channel_names;
-    if (exr) set_exr_attributes(spec);
+    if (exr) set_exr_attributes(spec), spec.attribute("compression", input.exr_compression);
     if (input.format == ImageFormat::kPng) {
       spec.attribute("png:compressionLevel", input.png_compression);
       spec.attribute("png:filter", 0x20);

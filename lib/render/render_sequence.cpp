@@ -111,6 +111,10 @@ nlohmann::json frame_entry(const RenderSequenceOptions& options, const FrameRang
   return entry;
 }
 
+// Run-length coding for the float passes: mostly background zeros, so 10-15 % larger files than
+// zip at a fifth of its CPU time, which llvmpipe shares (README "Render passes").
+const char* const kPassCompression = "rle";
+
 // Queues the writes of one frame's passes into `dir`.
 void write_passes(ImageWriterPool& writers, const std::filesystem::path& dir,
                   const nlohmann::json& entry, PassPlanes planes, int png_compression) {
@@ -121,12 +125,13 @@ void write_passes(ImageWriterPool& writers, const std::filesystem::path& dir,
   };
   if (!shared->depth.empty())
     writers.write(path_of("depth"), [path = path_of("depth"), shared, w, h] {
-      return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 1, shared->depth, {"Z"});
+      return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 1, shared->depth, {"Z"},
+                                kPassCompression);
     });
   if (!shared->normal.empty())
     writers.write(path_of("normal"), [path = path_of("normal"), shared, w, h] {
       return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 3, shared->normal,
-                                {"R", "G", "B"});
+                                {"R", "G", "B"}, kPassCompression);
     });
   if (!shared->joint.empty())
     writers.write(path_of("joint"), [path = path_of("joint"), shared, w, h, png_compression] {
@@ -138,8 +143,8 @@ void write_passes(ImageWriterPool& writers, const std::filesystem::path& dir,
     });
   if (!shared->uv.empty())
     writers.write(path_of("uv"), [path = path_of("uv"), shared, w, h] {
-      return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 2, shared->uv,
-                                {"R", "G"});
+      return write_data_texture(path, DataTextureFormat::kExrFloat, w, h, 2, shared->uv, {"R", "G"},
+                                kPassCompression);
     });
 }
 

@@ -83,8 +83,11 @@ gl::Framebuffer make_framebuffer(GLuint color, GLuint distance, GLuint depth) {
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnostics& diagnostics)
     : scene_(scene), settings_(settings), skinner_(scene, all_meshes(scene), settings.skinning) {
   const bool passes = settings.passes.any();
+  // The joint pass alone needs the geometry stage (render.geom): the others leave it out.
   auto source = [&](const char* name) {
-    return passes ? with_define(shader_source(name), "SKINBAKE_PASSES") : shader_source(name);
+    std::string text = shader_source(name);
+    if (settings.passes.joint) text = with_define(text, "SKINBAKE_JOINT_PASS");
+    return passes ? with_define(text, "SKINBAKE_PASSES") : text;
   };
   const gl::Shader vertex =
       gl::compile_shader(GL_VERTEX_SHADER, source("render.vert"), "render.vert");
@@ -98,10 +101,14 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     glBindAttribLocation(program, kJointIds, "a_joint_ids");
     glBindAttribLocation(program, kJointWeights, "a_joint_weights");
   };
-  if (passes) {
+  if (settings.passes.joint) {
     const gl::Shader geometry =
         gl::compile_shader(GL_GEOMETRY_SHADER, source("render.geom"), "render.geom");
     program_ = gl::link_program({&vertex, &geometry, &fragment}, bind_attributes, "render");
+  } else {
+    program_ = gl::link_program({&vertex, &fragment}, bind_attributes, "render");
+  }
+  if (passes) {
     const gl::Shader resolve_vertex = gl::compile_shader(
         GL_VERTEX_SHADER, shader_source("pass_resolve.vert"), "pass_resolve.vert");
     const gl::Shader resolve_fragment = gl::compile_shader(
@@ -115,12 +122,10 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     if (settings.passes.joint && pass_joint_nodes(scene).size() >= kNoJoint)
       throw InputError(fmt::format("{}: has {} joints; the joint pass numbers at most 65534",
                                    scene.source, pass_joint_nodes(scene).size()));
-  } else {
-    program_ = gl::link_program({&vertex, &fragment}, bind_attributes, "render");
   }
   vao_ = gl::make_vertex_array();
   const std::vector<std::vector<VertexJoints>> vertex_joints =
-      passes ? pass_vertex_joints(scene) : std::vector<std::vector<VertexJoints>>{};
+      settings.passes.joint ? pass_vertex_joints(scene) : std::vector<std::vector<VertexJoints>>{};
 
   const std::vector<size_t> firsts = skinner_.first_vertices();
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
@@ -171,7 +176,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
       }
       if (textures_.count(image)) draw.texture = image;
     }
-    if (passes && mesh.skinned()) {
+    if (settings.passes.joint && mesh.skinned()) {
       const std::vector<VertexJoints>& joints = vertex_joints[m];
       std::vector<std::uint32_t> ids;
       std::vector<glm::vec4> weights;
@@ -181,7 +186,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
       }
       draw.joint_ids = upload(GL_ARRAY_BUFFER, ids.data(), ids.size() * 4);
       draw.joint_weights = upload(GL_ARRAY_BUFFER, weights.data(), weights.size() * 16);
-    } else if (passes && !vertex_joints[m].empty()) {
+    } else if (settings.passes.joint && !vertex_joints[m].empty()) {
       draw.rigid_joint = vertex_joints[m][0].ids[0];
     }
     draws_.push_back(std::move(draw));
@@ -359,7 +364,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
       glDisableVertexAttribArray(kColor);
       glVertexAttrib4f(kColor, 1.0f, 1.0f, 1.0f, 1.0f);
     }
-    if (passes) {
+    if (settings_.passes.joint) {
       if (draw.joint_ids.id()) {
         glBindBuffer(GL_ARRAY_BUFFER, draw.joint_ids.id());
         glVertexAttribIPointer(kJointIds, 4, GL_UNSIGNED_INT, 0, nullptr);
@@ -373,8 +378,8 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
         glDisableVertexAttribArray(kJointWeights);
         glVertexAttrib4f(kJointWeights, 1.0f, 0.0f, 0.0f, 0.0f);
       }
-      glUniform1ui(mesh_id_location, static_cast<GLuint>(m + 1));
     }
+    if (passes) glUniform1ui(mesh_id_location, static_cast<GLuint>(m + 1));
     glUniform4fv(factor_location, 1, glm::value_ptr(draw.factor));
     glUniform1i(has_texture_location, draw.texture >= 0);
     glUniform1i(map_weight_location, draw.map_weight);
@@ -431,9 +436,11 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   if (passes) {
     const GLuint fbo = samples_ > 1 ? pass_fbo_.id() : resolve_fbo_.id();
     const GLenum first = samples_ > 1 ? GL_COLOR_ATTACHMENT0 : GL_COLOR_ATTACHMENT2;
-    read(fbo, first, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
-    read(fbo, first + 1, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
-    read(fbo, first + 2, slot.uv.id(), GL_RG, GL_FLOAT);
+    const PassSet& set = settings_.passes;
+    if (set.depth || set.normal) read(fbo, first, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
+    if (set.joint || set.mesh)
+      read(fbo, first + 1, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
+    if (set.uv) read(fbo, first + 2, slot.uv.id(), GL_RG, GL_FLOAT);
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }
@@ -456,26 +463,25 @@ void copy_rows(GLuint buffer, int w, int h, size_t channels, T* out) {
   glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
 }
 
-// The planes `set` asks for out of the interleaved targets.
-PassPlanes split_passes(const PassSet& set, int w, int h, const std::vector<float>& normal_depth,
-                        const std::vector<std::uint16_t>& ids, std::vector<float> uv) {
+// Maps a pixel buffer of `channels` values of T per pixel and copies, for each pixel in image
+// order (GL's rows run bottom to top), the channels [first, first + count) into `out`.
+template <typename T>
+void copy_channels(GLuint buffer, int w, int h, int channels, int first, int count,
+                   std::vector<T>& out) {
   const size_t pixels = static_cast<size_t>(w) * h;
-  PassPlanes planes;
-  planes.width = w;
-  planes.height = h;
-  if (set.depth) planes.depth.resize(pixels);
-  if (set.normal) planes.normal.resize(pixels * 3);
-  if (set.joint) planes.joint.resize(pixels);
-  if (set.mesh) planes.mesh.resize(pixels);
-  for (size_t p = 0; p < pixels; ++p) {
-    if (set.depth) planes.depth[p] = normal_depth[p * 4 + 3];
-    if (set.normal)
-      for (int c = 0; c < 3; ++c) planes.normal[p * 3 + c] = normal_depth[p * 4 + c];
-    if (set.joint) planes.joint[p] = ids[p * 2];
-    if (set.mesh) planes.mesh[p] = ids[p * 2 + 1];
+  glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
+  const auto* data = static_cast<const T*>(
+      glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0,
+                       static_cast<GLsizeiptr>(pixels * channels * sizeof(T)), GL_MAP_READ_BIT));
+  if (!data) throw GlContextError("cannot map the pixel buffer for readback");
+  out.resize(pixels * count);
+  T* to = out.data();
+  for (int y = 0; y < h; ++y) {
+    const T* from = data + static_cast<size_t>(h - 1 - y) * w * channels + first;
+    for (int x = 0; x < w; ++x, from += channels)
+      for (int c = 0; c < count; ++c) *to++ = from[c];
   }
-  if (set.uv) planes.uv = std::move(uv);
-  return planes;
+  glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
 }
 
 }  // namespace
@@ -497,13 +503,16 @@ std::vector<Image> Renderer::retrieve_views(std::vector<PassPlanes>* passes) {
     image.depth.resize(pixels);
     copy_rows(slot.color.id(), w, h, 4, image.rgba.data());
     copy_rows(slot.distance.id(), w, h, 1, image.depth.data());
-    if (passes && settings_.passes.any()) {
-      std::vector<float> normal_depth(pixels * 4), uv(pixels * 2);
-      std::vector<std::uint16_t> ids(pixels * 2);
-      copy_rows(slot.normal_depth.id(), w, h, 4, normal_depth.data());
-      copy_rows(slot.ids.id(), w, h, 2, ids.data());
-      copy_rows(slot.uv.id(), w, h, 2, uv.data());
-      passes->push_back(split_passes(settings_.passes, w, h, normal_depth, ids, std::move(uv)));
+    if (passes && settings_.passes.any()) {  // straight from the pixel buffers into the planes
+      const PassSet& set = settings_.passes;
+      PassPlanes& planes = passes->emplace_back();
+      planes.width = w;
+      planes.height = h;
+      if (set.normal) copy_channels(slot.normal_depth.id(), w, h, 4, 0, 3, planes.normal);
+      if (set.depth) copy_channels(slot.normal_depth.id(), w, h, 4, 3, 1, planes.depth);
+      if (set.joint) copy_channels(slot.ids.id(), w, h, 2, 0, 1, planes.joint);
+      if (set.mesh) copy_channels(slot.ids.id(), w, h, 2, 1, 1, planes.mesh);
+      if (set.uv) copy_channels(slot.uv.id(), w, h, 2, 0, 2, planes.uv);
     }
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
