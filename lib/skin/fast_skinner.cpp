@@ -20,8 +20,8 @@ namespace {
 constexpr int kEntry = 32;
 constexpr std::size_t kChunkVertices = 8192;
 constexpr std::size_t kFramesPerTask = 8;
-// Floats after each vertex array: the kernel loads a vertex's three floats as sixteen.
-constexpr std::size_t kPadding = 13;
+// Floats after each vertex array: the kernel loads a vertex's three floats as eight.
+constexpr std::size_t kPadding = 5;
 
 void store_entry(const glm::dmat4& m, float* entry) {
   const glm::dmat3 n = glm::transpose(glm::inverse(glm::dmat3(m)));
@@ -45,20 +45,36 @@ struct Span {
   glm::vec3* out_normals;    // indexed by order[], or null
 };
 
-// Sixteen floats as one value: GCC's vector extension, which the compiler lowers to one zmm
-// register under AVX-512, two ymm under AVX2 and four xmm otherwise, so the blend below is
-// vector code on every target, by construction rather than by the auto-vectorizer's choice.
-typedef float Float16 __attribute__((vector_size(64)));
+// Eight floats as one value: GCC's vector extension, one ymm register under AVX2 and AVX-512
+// and two xmm otherwise, so the blend below is vector code on every target by construction
+// rather than by the auto-vectorizer's choice. A palette entry's sixteen floats are two of them
+// (columns 0-1 and 2-3): sixteen-float vectors, one zmm under AVX-512, made GCC build every
+// weight's splat through the stack under AVX2, and the stalled store forwarding made skinning
+// with normals twenty times slower on AVX2-only CPUs (AMD EPYC; perf annotate).
 typedef float Float8 __attribute__((vector_size(32)));
 typedef float Float4 __attribute__((vector_size(16)));
-// Float16 never crosses a call (everything below is inlined into skin_kernel), so GCC's note
-// that passing it by value depends on AVX-512 does not apply.
+// Float8 never crosses a call (everything below is inlined into skin_kernel), so GCC's note
+// that passing it by value depends on AVX does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-inline __attribute__((always_inline)) Float16 load16(const float* p) {
-  Float16 v;
+inline __attribute__((always_inline)) Float8 load8(const float* p) {
+  Float8 v;
   std::memcpy(&v, p, sizeof v);
   return v;
+}
+
+// c0 * a + c1 * b + c2 * c + c3 for the columns in (lo = c0 c1, hi = c2 c3) and `abc` as
+// (a, b, c) in lanes 0-2: two multiplies and two halvings instead of lane extractions.
+inline __attribute__((always_inline)) Float8 spread_ab(Float8 abc) {
+  return __builtin_shufflevector(abc, abc, 0, 0, 0, 0, 1, 1, 1, 1);
+}
+inline __attribute__((always_inline)) Float4 transform(Float8 lo, Float8 hi, Float8 abc) {
+  const Float8 ones = Float8{} + 1.0f;
+  const Float8 ab = spread_ab(abc);
+  const Float8 cd = __builtin_shufflevector(abc, ones, 2, 2, 2, 2, 8, 8, 8, 8);
+  const Float8 sum = lo * ab + hi * cd;
+  return __builtin_shufflevector(sum, sum, 0, 1, 2, 3) +
+         __builtin_shufflevector(sum, sum, 4, 5, 6, 7);
 }
 
 template <int K, bool kNormals>
@@ -67,45 +83,31 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
     const std::uint16_t* joints = s.joints + K * i;
     const float* weights = s.weights + K * i;
     // m: the blended skin matrix's columns; nm: the blended normal matrix's.
-    Float16 m = weights[0] * load16(s.palette + kEntry * joints[0]);
-    Float16 nm = kNormals ? weights[0] * load16(s.palette + kEntry * joints[0] + 16) : Float16{};
+    const float* first = s.palette + kEntry * joints[0];
+    Float8 m_lo = weights[0] * load8(first), m_hi = weights[0] * load8(first + 8);
+    Float8 nm_lo{}, nm_hi{};
+    if constexpr (kNormals)
+      nm_lo = weights[0] * load8(first + 16), nm_hi = weights[0] * load8(first + 24);
     for (int k = 1; k < K; ++k) {
       const float* entry = s.palette + kEntry * joints[k];
-      m += weights[k] * load16(entry);
-      if constexpr (kNormals) nm += weights[k] * load16(entry + 16);
+      m_lo += weights[k] * load8(entry);
+      m_hi += weights[k] * load8(entry + 8);
+      if constexpr (kNormals) {
+        nm_lo += weights[k] * load8(entry + 16);
+        nm_hi += weights[k] * load8(entry + 24);
+      }
     }
-    // p = c0 * x + c1 * y + c2 * z + c3 over the blended columns, as one 16-lane multiply and
-    // two halvings instead of twelve lane extractions.
-    // (x, y, z) read as sixteen floats (the arrays end in kPadding floats) and spread to
-    // (x x x x y y y y z z z z 1 1 1 1) by one two-source permute. Narrower loads made GCC widen
-    // through the stack, and the stalled store forwarding cost a third of the loop.
-    const Float16 xyz = load16(s.positions + 3 * i), ones = Float16{} + 1.0f;
-    const Float16 xyz1 =
-        __builtin_shufflevector(xyz, ones, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 16, 16, 16, 16);
-    const Float16 terms = m * xyz1;
-    const Float8 half = __builtin_shufflevector(terms, terms, 0, 1, 2, 3, 4, 5, 6, 7) +
-                        __builtin_shufflevector(terms, terms, 8, 9, 10, 11, 12, 13, 14, 15);
-    const Float4 column = __builtin_shufflevector(half, half, 0, 1, 2, 3) +
-                          __builtin_shufflevector(half, half, 4, 5, 6, 7);
-    s.out_positions[s.order[i]] = glm::vec3(column[0], column[1], column[2]);
+    // (x, y, z) read as eight floats (the arrays end in kPadding floats).
+    const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i));
+    s.out_positions[s.order[i]] = glm::vec3(p[0], p[1], p[2]);
     if constexpr (kNormals) {
       glm::vec3& n = s.out_normals[s.order[i]];
       if (!s.normals) {
         n = glm::vec3(0.0f);
         continue;
       }
-      // The normal matrix's fourth column is zero, so lanes 12-15 may hold anything.
-      const Float16 abc = load16(s.normals + 3 * i);
-      const Float16 abc_ =
-          __builtin_shufflevector(abc, abc, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3);
-      const Float16 nterms = nm * abc_;
-      const Float8 nhalf = __builtin_shufflevector(nterms, nterms, 0, 1, 2, 3, 4, 5, 6, 7) +
-                           __builtin_shufflevector(nterms, nterms, 8, 9, 10, 11, 12, 13, 14, 15);
-      const Float4 v = __builtin_shufflevector(nhalf, nhalf, 0, 1, 2, 3) +
-                       __builtin_shufflevector(nhalf, nhalf, 4, 5, 6, 7);
-      // 1 / length from the hardware estimate (12 bits) and one Newton step (about 23 bits,
-      // within 1e-6 of the reference's normals): the divider and square-root unit, once per
-      // vertex, bounded the whole loop (perf annotate).
+      // The normal matrix's fourth column is zero: the 1 transform() adds counts nothing.
+      const Float4 v = transform(nm_lo, nm_hi, load8(s.normals + 3 * i));
       const float nx = v[0], ny = v[1], nz = v[2];
       const float length2 = nx * nx + ny * ny + nz * nz;
       const float inverse = length2 > 0.0f ? 1.0f / std::sqrt(length2) : 0.0f;
@@ -214,7 +216,7 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
       if (source.empty()) return;
       to.reserve(3 * p.count + kPadding);
       for (std::uint32_t v : p.order) to.insert(to.end(), {source[v].x, source[v].y, source[v].z});
-      to.resize(to.size() + kPadding, 0.0f);  // the kernel reads each vertex as sixteen floats
+      to.resize(to.size() + kPadding, 0.0f);  // the kernel reads each vertex as eight floats
     };
     gather(mesh.positions, p.positions);
     gather(mesh.normals, p.normals);
