@@ -54,7 +54,8 @@ struct Span {
 typedef float Float8 __attribute__((vector_size(32)));
 typedef float Float4 __attribute__((vector_size(16)));
 // Float8 never crosses a call (everything below is inlined into skin_kernel), so GCC's note
-// that passing it by value depends on AVX does not apply.
+// that passing it by value depends on AVX would not apply; the helpers take references anyway,
+// which keeps the note out of the build log.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 inline __attribute__((always_inline)) Float8 load8(const float* p) {
@@ -65,10 +66,11 @@ inline __attribute__((always_inline)) Float8 load8(const float* p) {
 
 // c0 * a + c1 * b + c2 * c + c3 for the columns in (lo = c0 c1, hi = c2 c3) and `abc` as
 // (a, b, c) in lanes 0-2: two multiplies and two halvings instead of lane extractions.
-inline __attribute__((always_inline)) Float8 spread_ab(Float8 abc) {
+inline __attribute__((always_inline)) Float8 spread_ab(const Float8& abc) {
   return __builtin_shufflevector(abc, abc, 0, 0, 0, 0, 1, 1, 1, 1);
 }
-inline __attribute__((always_inline)) Float4 transform(Float8 lo, Float8 hi, Float8 abc) {
+inline __attribute__((always_inline)) Float4 transform(const Float8& lo, const Float8& hi,
+                                                       const Float8& abc) {
   const Float8 ones = Float8{} + 1.0f;
   const Float8 ab = spread_ab(abc);
   const Float8 cd = __builtin_shufflevector(abc, ones, 2, 2, 2, 2, 8, 8, 8, 8);
