@@ -447,22 +447,6 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
 
 namespace {
 
-// Copies a pixel buffer of `channels` values of T per pixel, GL's bottom-to-top rows, into
-// `out` top to bottom.
-template <typename T>
-void copy_rows(GLuint buffer, int w, int h, size_t channels, T* out) {
-  const size_t pixels = static_cast<size_t>(w) * h;
-  glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
-  const auto* data = static_cast<const T*>(
-      glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0,
-                       static_cast<GLsizeiptr>(pixels * channels * sizeof(T)), GL_MAP_READ_BIT));
-  if (!data) throw GlContextError("cannot map the pixel buffer for readback");
-  for (int y = 0; y < h; ++y)
-    std::copy_n(data + static_cast<size_t>(h - 1 - y) * w * channels,
-                static_cast<size_t>(w) * channels, out + static_cast<size_t>(y) * w * channels);
-  glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
-}
-
 // Maps a pixel buffer of `channels` values of T per pixel and copies, for each pixel in image
 // order (GL's rows run bottom to top), the channels [first, first + count) into `out`.
 template <typename T>
@@ -478,6 +462,10 @@ void copy_channels(GLuint buffer, int w, int h, int channels, int first, int cou
   T* to = out.data();
   for (int y = 0; y < h; ++y) {
     const T* from = data + static_cast<size_t>(h - 1 - y) * w * channels + first;
+    if (count == channels) {  // every channel: the whole row at once
+      to = std::copy_n(from, static_cast<size_t>(w) * channels, to);
+      continue;
+    }
     for (int x = 0; x < w; ++x, from += channels)
       for (int c = 0; c < count; ++c) *to++ = from[c];
   }
@@ -491,7 +479,6 @@ std::vector<Image> Renderer::retrieve_views(std::vector<PassPlanes>* passes) {
   const int frame_slot = (next_readback_ + kFramesInFlight - in_flight_) % kFramesInFlight;
   done_[frame_slot].wait();
   const int w = settings_.width, h = settings_.height;
-  const size_t pixels = static_cast<size_t>(w) * h;
   std::vector<Image> images;
   if (passes) passes->clear();
   for (int c = 0; c < cameras_in_slot_[frame_slot]; ++c) {
@@ -499,10 +486,8 @@ std::vector<Image> Renderer::retrieve_views(std::vector<PassPlanes>* passes) {
     Image& image = images.emplace_back();
     image.width = w;
     image.height = h;
-    image.rgba.resize(pixels * 4);
-    image.depth.resize(pixels);
-    copy_rows(slot.color.id(), w, h, 4, image.rgba.data());
-    copy_rows(slot.distance.id(), w, h, 1, image.depth.data());
+    copy_channels(slot.color.id(), w, h, 4, 0, 4, image.rgba);
+    copy_channels(slot.distance.id(), w, h, 1, 0, 1, image.depth);
     if (passes && settings_.passes.any()) {  // straight from the pixel buffers into the planes
       const PassSet& set = settings_.passes;
       PassPlanes& planes = passes->emplace_back();
