@@ -32,6 +32,29 @@ void store_entry(const glm::dmat4& m, float* entry) {
     for (int r = 0; r < 3; ++r) entry[16 + 4 * c + r] = static_cast<float>(n[c][r]);
 }
 
+// Whether every matrix's 3x3 is a similarity (a rotation, maybe mirrored, times a scale) of one
+// shared scale s. Then inverseTranspose(A) = A / s^2 for each, so the blend of the normal
+// matrices is the blend of the skin matrices over s^2, which normalization cancels. Rigid joints
+// and a global scale (Mixamo's 0.01) pass; a joint scaled on its own fails, and takes the normal
+// matrices. Matrices built from float data are similarities to about 1e-7; a deviation of the
+// tolerance turns the normal by about that much (radians), under the tests' 1e-5.
+bool similarities_of_one_scale(const std::vector<glm::dmat4>& skin) {
+  constexpr double kTolerance = 1e-6;
+  double scale2 = -1;
+  for (const glm::dmat4& m : skin) {
+    const glm::dmat3 a(m);
+    const glm::dmat3 gram = glm::transpose(a) * a;
+    const double s2 = (gram[0][0] + gram[1][1] + gram[2][2]) / 3;
+    if (!(s2 > 0)) return false;
+    if (scale2 < 0) scale2 = s2;
+    if (std::abs(s2 - scale2) > kTolerance * scale2) return false;
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r)
+        if (std::abs(gram[c][r] - (c == r ? s2 : 0.0)) > kTolerance * s2) return false;
+  }
+  return true;
+}
+
 // What one chunk of one group needs. Vertices are in prepared order; `order` maps them back.
 struct Span {
   const float* palette;
@@ -39,6 +62,9 @@ struct Span {
   const float* weights;         // `influences` per vertex
   const float* positions;       // 3 per vertex
   const float* normals;         // 3 per vertex, or null
+  // The palette's joints are similarities of one scale, so that each normal matrix is the skin
+  // matrix over that scale squared: normals then come from the blended skin matrix.
+  bool normals_from_skin;
   const std::uint32_t* order;
   std::size_t count;
   glm::vec3* out_positions;  // indexed by order[]
@@ -69,17 +95,22 @@ inline __attribute__((always_inline)) Float8 load8(const float* p) {
 inline __attribute__((always_inline)) Float8 spread_ab(const Float8& abc) {
   return __builtin_shufflevector(abc, abc, 0, 0, 0, 0, 1, 1, 1, 1);
 }
+// `d` is 1 for a point (the translation counts) and 0 for a direction.
 inline __attribute__((always_inline)) Float4 transform(const Float8& lo, const Float8& hi,
-                                                       const Float8& abc) {
-  const Float8 ones = Float8{} + 1.0f;
+                                                       const Float8& abc, float d) {
+  const Float8 ds = Float8{} + d;
   const Float8 ab = spread_ab(abc);
-  const Float8 cd = __builtin_shufflevector(abc, ones, 2, 2, 2, 2, 8, 8, 8, 8);
+  const Float8 cd = __builtin_shufflevector(abc, ds, 2, 2, 2, 2, 8, 8, 8, 8);
   const Float8 sum = lo * ab + hi * cd;
   return __builtin_shufflevector(sum, sum, 0, 1, 2, 3) +
          __builtin_shufflevector(sum, sum, 4, 5, 6, 7);
 }
 
-template <int K, bool kNormals>
+// Normals: kNone, kOwnMatrix (the palette's normal matrices blended too), kFromSkin (the blended
+// skin matrix's 3x3, exact when Span::normals_from_skin holds, and half the blending work).
+enum Normals { kNone, kOwnMatrix, kFromSkin };
+
+template <int K, Normals kNormals>
 inline __attribute__((always_inline)) void skin_span(const Span& s) {
   for (std::size_t i = 0; i < s.count; ++i) {
     const std::uint16_t* joints = s.joints + K * i;
@@ -88,28 +119,29 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
     const float* first = s.palette + kEntry * joints[0];
     Float8 m_lo = weights[0] * load8(first), m_hi = weights[0] * load8(first + 8);
     Float8 nm_lo{}, nm_hi{};
-    if constexpr (kNormals)
+    if constexpr (kNormals == kOwnMatrix)
       nm_lo = weights[0] * load8(first + 16), nm_hi = weights[0] * load8(first + 24);
     for (int k = 1; k < K; ++k) {
       const float* entry = s.palette + kEntry * joints[k];
       m_lo += weights[k] * load8(entry);
       m_hi += weights[k] * load8(entry + 8);
-      if constexpr (kNormals) {
+      if constexpr (kNormals == kOwnMatrix) {
         nm_lo += weights[k] * load8(entry + 16);
         nm_hi += weights[k] * load8(entry + 24);
       }
     }
     // (x, y, z) read as eight floats (the arrays end in kPadding floats).
-    const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i));
+    const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i), 1.0f);
     s.out_positions[s.order[i]] = glm::vec3(p[0], p[1], p[2]);
-    if constexpr (kNormals) {
+    if constexpr (kNormals != kNone) {
       glm::vec3& n = s.out_normals[s.order[i]];
       if (!s.normals) {
         n = glm::vec3(0.0f);
         continue;
       }
-      // The normal matrix's fourth column is zero: the 1 transform() adds counts nothing.
-      const Float4 v = transform(nm_lo, nm_hi, load8(s.normals + 3 * i));
+      const Float4 v = kNormals == kOwnMatrix
+                           ? transform(nm_lo, nm_hi, load8(s.normals + 3 * i), 0.0f)
+                           : transform(m_lo, m_hi, load8(s.normals + 3 * i), 0.0f);
       const float nx = v[0], ny = v[1], nz = v[2];
       const float length2 = nx * nx + ny * ny + nz * nz;
       const float inverse = length2 > 0.0f ? 1.0f / std::sqrt(length2) : 0.0f;
@@ -118,7 +150,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   }
 }
 
-template <bool kNormals>
+template <Normals kNormals>
 inline __attribute__((always_inline)) void skin_group(int influences, const Span& s) {
   switch (influences) {
     case 1:
@@ -144,10 +176,13 @@ inline __attribute__((always_inline)) void skin_group(int influences, const Span
 // once at load time (GCC function multiversioning); called per span, never per vertex.
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void skin_kernel(
     int influences, bool normals, const Span& s) {
-  if (normals)
-    skin_group<true>(influences, s);
+  // One influence: the normal matrix costs one more load, not a blend.
+  if (!normals)
+    skin_group<kNone>(influences, s);
+  else if (s.normals_from_skin && influences > 1)
+    skin_group<kFromSkin>(influences, s);
   else
-    skin_group<false>(influences, s);
+    skin_group<kOwnMatrix>(influences, s);
 }
 
 }  // namespace
@@ -254,6 +289,7 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
     FrameInput& input = inputs_[f];
     // One palette per skin (BrainStem's 59 meshes share one), one per rigid mesh.
     input.palettes.resize(scene_.skins.size() + meshes_.size());
+    input.normals_from_skin.assign(input.palettes.size(), 0);
     input.targets.resize(meshes_.size());
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const Prepared& p = meshes_[m];
@@ -265,6 +301,8 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
         palette.resize(static_cast<std::size_t>(kEntry) * p.palette_entries);
         for (std::size_t j = 0; j < skin.size(); ++j) store_entry(skin[j], &palette[kEntry * j]);
         store_entry(glm::dmat4(1.0), &palette[kEntry * skin.size()]);
+        // The identity entry is left out: a vertex bound to it has no other influence.
+        input.normals_from_skin[palette_slot(m)] = similarities_of_one_scale(skin);
       } else if (!mesh.skinned()) {
         palette.resize(kEntry);
         store_entry(mesh.node >= 0 ? globals[mesh.node] : glm::dmat4(1.0), palette.data());
@@ -326,6 +364,7 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input,
                     group.weights.data() + k * (begin - group.begin),
                     positions + 3 * (begin - chunk.begin),
                     normals ? normals + 3 * (begin - chunk.begin) : nullptr,
+                    input.normals_from_skin[palette_slot(chunk.mesh)] != 0,
                     p.order.data() + begin,
                     end - begin,
                     frame.positions.data() + p.first,

@@ -5,7 +5,9 @@
 //
 // How: each mesh's vertices are reordered once into groups by influence count (1 ... 8), so that
 // the inner loop of a group has no per-vertex branch; per vertex the joints' 3x4 skin matrices
-// (and normal matrices) are blended with 16-float fused multiply-adds, which GCC vectorizes
+// (and normal matrices, unless every joint of the frame is a rotation times one shared scale, when
+// the blended skin matrix transforms the normal too) are blended with 16-float fused
+// multiply-adds, which GCC vectorizes
 // (one zmm or two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline
 // and picked at run time); vertex chunks and frames are spread over a thread pool.
 #pragma once
@@ -57,10 +59,12 @@ class FastSkinner {
     std::size_t begin, end;
   };
   std::vector<Chunk> chunks_;
-  // Per frame of the running batch: the palettes (per skin, then per rigid mesh) and every
-  // prepared mesh's active morph targets.
+  // Per frame of the running batch: the palettes (per skin, then per rigid mesh), whether each
+  // palette's normals may come from its skin matrices, and every prepared mesh's active morph
+  // targets.
   struct FrameInput {
     std::vector<std::vector<float>> palettes;
+    std::vector<char> normals_from_skin;
     std::vector<std::vector<std::pair<int, float>>> targets;
   };
   std::vector<FrameInput> inputs_;

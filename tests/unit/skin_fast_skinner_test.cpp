@@ -72,6 +72,43 @@ TEST(FastSkinner, MorphSkinAndRigidMeshesMatchTheReference) {
   }
 }
 
+// Normals come from the blended skin matrix only when every joint is a similarity of one shared
+// scale; a joint scaled on its own, uniformly or not, must take the normal matrices. Vertex 2 of
+// the rig is half on each joint, so a wrong choice turns its normal.
+TEST(FastSkinner, NormalsUnderScaledJointsMatchTheReference) {
+  test::TempDir dir;
+  test::write_morph_skin(dir / "morph_skin.gltf");
+  Diagnostics diagnostics;
+  Scene scene = load_scene((dir / "morph_skin.gltf").string(), diagnostics);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  const glm::vec3 slanted = glm::normalize(glm::vec3(1, 2, 3));
+  scene.meshes[0].normals.assign(scene.meshes[0].positions.size(), slanted);
+  const int root = 0, child = 1;
+  ASSERT_EQ(scene.nodes[child].name, "child");
+  const Pose base = sample_clip(scene, scene.clips[0], 0.5);
+  struct Case {
+    const char* name;
+    int node;
+    glm::dvec3 scale;
+  };
+  ThreadPool pool(2);
+  FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool);
+  for (const Case& c :
+       {Case{"rigid", root, {1, 1, 1}}, Case{"global scale", root, {0.01, 0.01, 0.01}},
+        Case{"child non-uniform", child, {1, 3, 0.5}}, Case{"child uniform", child, {2, 2, 2}}}) {
+    SCOPED_TRACE(c.name);
+    Pose pose = base;
+    pose[c.node].scale = c.scale;
+    const std::vector<Pose> poses{pose};
+    std::vector<FrameVertices> out;
+    skinner.start(poses, out);
+    skinner.wait();
+    const Agreement a = compare(scene, pose, out[0]);
+    EXPECT_LE(a.position, 1e-6);
+    EXPECT_LE(a.normal, 1e-5);
+  }
+}
+
 TEST(FastSkinner, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
   SKIP_WITHOUT_SHARED_ASSETS();
   ThreadPool pool(2);
