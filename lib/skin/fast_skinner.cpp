@@ -110,42 +110,57 @@ inline __attribute__((always_inline)) Float4 transform(const Float8& lo, const F
 // skin matrix's 3x3, exact when Span::normals_from_skin holds, and half the blending work).
 enum Normals { kNone, kOwnMatrix, kFromSkin };
 
+// Vertices per block: the normals of a block are transformed first and normalized after, in a
+// loop of their own. Inline, each vertex's square root and division sat at the end of a chain
+// too long for the CPU to overlap the next vertex's blend with it.
+constexpr std::size_t kNormalBlock = 16;
+
 template <int K, Normals kNormals>
 inline __attribute__((always_inline)) void skin_span(const Span& s) {
-  for (std::size_t i = 0; i < s.count; ++i) {
-    const std::uint16_t* joints = s.joints + K * i;
-    const float* weights = s.weights + K * i;
-    // m: the blended skin matrix's columns; nm: the blended normal matrix's.
-    const float* first = s.palette + kEntry * joints[0];
-    Float8 m_lo = weights[0] * load8(first), m_hi = weights[0] * load8(first + 8);
-    Float8 nm_lo{}, nm_hi{};
-    if constexpr (kNormals == kOwnMatrix)
-      nm_lo = weights[0] * load8(first + 16), nm_hi = weights[0] * load8(first + 24);
-    for (int k = 1; k < K; ++k) {
-      const float* entry = s.palette + kEntry * joints[k];
-      m_lo += weights[k] * load8(entry);
-      m_hi += weights[k] * load8(entry + 8);
-      if constexpr (kNormals == kOwnMatrix) {
-        nm_lo += weights[k] * load8(entry + 16);
-        nm_hi += weights[k] * load8(entry + 24);
+  Float4 unnormalized[kNormalBlock];
+  for (std::size_t block = 0; block < s.count; block += kNormalBlock) {
+    const std::size_t block_end = std::min(s.count, block + kNormalBlock);
+    for (std::size_t i = block; i < block_end; ++i) {
+      const std::uint16_t* joints = s.joints + K * i;
+      const float* weights = s.weights + K * i;
+      // m: the blended skin matrix's columns; nm: the blended normal matrix's.
+      const float* first = s.palette + kEntry * joints[0];
+      Float8 m_lo = weights[0] * load8(first), m_hi = weights[0] * load8(first + 8);
+      Float8 nm_lo{}, nm_hi{};
+      if constexpr (kNormals == kOwnMatrix)
+        nm_lo = weights[0] * load8(first + 16), nm_hi = weights[0] * load8(first + 24);
+      for (int k = 1; k < K; ++k) {
+        const float* entry = s.palette + kEntry * joints[k];
+        m_lo += weights[k] * load8(entry);
+        m_hi += weights[k] * load8(entry + 8);
+        if constexpr (kNormals == kOwnMatrix) {
+          nm_lo += weights[k] * load8(entry + 16);
+          nm_hi += weights[k] * load8(entry + 24);
+        }
+      }
+      // (x, y, z) read as eight floats (the arrays end in kPadding floats).
+      const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i), 1.0f);
+      s.out_positions[s.order[i]] = glm::vec3(p[0], p[1], p[2]);
+      if constexpr (kNormals != kNone) {
+        if (!s.normals) continue;
+        unnormalized[i - block] = kNormals == kOwnMatrix
+                                      ? transform(nm_lo, nm_hi, load8(s.normals + 3 * i), 0.0f)
+                                      : transform(m_lo, m_hi, load8(s.normals + 3 * i), 0.0f);
       }
     }
-    // (x, y, z) read as eight floats (the arrays end in kPadding floats).
-    const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i), 1.0f);
-    s.out_positions[s.order[i]] = glm::vec3(p[0], p[1], p[2]);
     if constexpr (kNormals != kNone) {
-      glm::vec3& n = s.out_normals[s.order[i]];
-      if (!s.normals) {
-        n = glm::vec3(0.0f);
-        continue;
+      for (std::size_t i = block; i < block_end; ++i) {
+        glm::vec3& n = s.out_normals[s.order[i]];
+        if (!s.normals) {
+          n = glm::vec3(0.0f);
+          continue;
+        }
+        const Float4& v = unnormalized[i - block];
+        const float nx = v[0], ny = v[1], nz = v[2];
+        const float length2 = nx * nx + ny * ny + nz * nz;
+        const float inverse = length2 > 0.0f ? 1.0f / std::sqrt(length2) : 0.0f;
+        n = glm::vec3(nx * inverse, ny * inverse, nz * inverse);
       }
-      const Float4 v = kNormals == kOwnMatrix
-                           ? transform(nm_lo, nm_hi, load8(s.normals + 3 * i), 0.0f)
-                           : transform(m_lo, m_hi, load8(s.normals + 3 * i), 0.0f);
-      const float nx = v[0], ny = v[1], nz = v[2];
-      const float length2 = nx * nx + ny * ny + nz * nz;
-      const float inverse = length2 > 0.0f ? 1.0f / std::sqrt(length2) : 0.0f;
-      n = glm::vec3(nx * inverse, ny * inverse, nz * inverse);
     }
   }
 }
