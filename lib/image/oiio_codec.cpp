@@ -163,7 +163,7 @@ const ImageCodec kCodec{kImageCodecAbi, encode,      decode_file, decode_memory,
 extern "C" __attribute__((visibility("default"))) const ImageCodec* skinbake_image_codec() {
   // Files are encoded in parallel by the caller's writer threads (image_writer_pool.h), one file
   // each; OpenEXR's own pool of compression threads on top only added hand-offs: a render with
-  // float passes spent about a quarter more CPU time with it (semaphore wake-ups, perf).
+  // float passes spent about a tenth more CPU time with it (semaphore wake-ups, perf).
   // OpenImageIO's -1 means no OpenEXR worker threads.
   static const bool configured = OIIO::attribute("exr_threads", -1);
   (void)configured;

@@ -149,17 +149,16 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       }
     }
     if constexpr (kNormals != kNone) {
+      if (!s.normals) {  // the mesh has none: zero, as FrameVertices says
+        for (std::size_t i = block; i < block_end; ++i) s.out_normals[s.order[i]] = glm::vec3(0.0f);
+        continue;
+      }
       for (std::size_t i = block; i < block_end; ++i) {
-        glm::vec3& n = s.out_normals[s.order[i]];
-        if (!s.normals) {
-          n = glm::vec3(0.0f);
-          continue;
-        }
         const Float4& v = unnormalized[i - block];
         const float nx = v[0], ny = v[1], nz = v[2];
         const float length2 = nx * nx + ny * ny + nz * nz;
         const float inverse = length2 > 0.0f ? 1.0f / std::sqrt(length2) : 0.0f;
-        n = glm::vec3(nx * inverse, ny * inverse, nz * inverse);
+        s.out_normals[s.order[i]] = glm::vec3(nx * inverse, ny * inverse, nz * inverse);
       }
     }
   }
@@ -317,7 +316,7 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
         for (std::size_t j = 0; j < skin.size(); ++j) store_entry(skin[j], &palette[kEntry * j]);
         store_entry(glm::dmat4(1.0), &palette[kEntry * skin.size()]);
         // The identity entry is left out: a vertex bound to it has no other influence.
-        input.normals_from_skin[palette_slot(m)] = similarities_of_one_scale(skin);
+        input.normals_from_skin[palette_slot(m)] = normals_ && similarities_of_one_scale(skin);
       } else if (!mesh.skinned()) {
         palette.resize(kEntry);
         store_entry(mesh.node >= 0 ? globals[mesh.node] : glm::dmat4(1.0), palette.data());
