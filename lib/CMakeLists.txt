@@ -91,6 +91,9 @@ add_library(skinbake_lib STATIC
   cache/usda_writer.cpp
 )
 set_target_properties(skinbake_lib PROPERTIES OUTPUT_NAME skinbake)
+# The fast skinner's normalization loop vectorizes only where std::sqrt need not set errno (no
+# caller of it reads errno; a negative argument cannot occur: it is a sum of squares).
+set_source_files_properties(skin/fast_skinner.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 target_include_directories(skinbake_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 # GLM's matrix decomposition lives in its "experimental" gtx extensions.
 target_compile_definitions(skinbake_lib PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)

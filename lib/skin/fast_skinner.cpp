@@ -110,14 +110,36 @@ inline __attribute__((always_inline)) Float4 transform(const Float8& lo, const F
 // skin matrix's 3x3, exact when Span::normals_from_skin holds, and half the blending work).
 enum Normals { kNone, kOwnMatrix, kFromSkin };
 
-// Vertices per block: the normals of a block are transformed first and normalized after, in a
-// loop of their own. Inline, each vertex's square root and division sat at the end of a chain
-// too long for the CPU to overlap the next vertex's blend with it.
+// Vertices per block: the normals of a block are transformed first and normalized after, in
+// loops of their own. Inline, each vertex's square root and division sat at the end of a chain
+// too long for the CPU to overlap the next vertex's blend with it; scalar, they cost more than
+// the blend (perf annotate): the block's inverse lengths are eight-wide (inverse_lengths).
 constexpr std::size_t kNormalBlock = 16;
+
+// 1 / sqrt(length2[j]) for a block, 0 where length2[j] is 0: eight lanes at a time. GCC turns
+// the per-lane square roots of a vector into one vsqrtps (with -fno-math-errno); a plain loop over
+// the block stayed scalar, the select keeping the vectorizer away.
+inline __attribute__((always_inline)) void inverse_lengths(const float* length2, float* inverse) {
+  for (std::size_t b = 0; b < kNormalBlock; b += 8) {
+    const Float8 x = load8(length2 + b);
+    Float8 root;
+    for (int lane = 0; lane < 8; ++lane) root[lane] = std::sqrt(x[lane]);
+    const Float8 selected = x > 0.0f ? 1.0f / root : Float8{};
+    std::memcpy(inverse + b, &selected, sizeof selected);
+  }
+}
 
 template <int K, Normals kNormals>
 inline __attribute__((always_inline)) void skin_span(const Span& s) {
+  // Locals, not s's members, in the loops: the output stores could alias s as far as the
+  // compiler knows, and it reloaded every pointer after each of them.
+  const std::uint32_t* const order = s.order;
+  glm::vec3* const out_positions = s.out_positions;
+  glm::vec3* const out_normals = s.out_normals;
+  const float* const normals = s.normals;
   Float4 unnormalized[kNormalBlock];
+  float length2[kNormalBlock] = {};  // past a short last block: earlier values, unused
+  float inverse[kNormalBlock];
   for (std::size_t block = 0; block < s.count; block += kNormalBlock) {
     const std::size_t block_end = std::min(s.count, block + kNormalBlock);
     for (std::size_t i = block; i < block_end; ++i) {
@@ -140,25 +162,25 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       }
       // (x, y, z) read as eight floats (the arrays end in kPadding floats).
       const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i), 1.0f);
-      s.out_positions[s.order[i]] = glm::vec3(p[0], p[1], p[2]);
+      out_positions[order[i]] = glm::vec3(p[0], p[1], p[2]);
       if constexpr (kNormals != kNone) {
-        if (!s.normals) continue;
-        unnormalized[i - block] = kNormals == kOwnMatrix
-                                      ? transform(nm_lo, nm_hi, load8(s.normals + 3 * i), 0.0f)
-                                      : transform(m_lo, m_hi, load8(s.normals + 3 * i), 0.0f);
+        if (!normals) continue;
+        const Float4 n = kNormals == kOwnMatrix
+                             ? transform(nm_lo, nm_hi, load8(normals + 3 * i), 0.0f)
+                             : transform(m_lo, m_hi, load8(normals + 3 * i), 0.0f);
+        unnormalized[i - block] = n;
+        length2[i - block] = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
       }
     }
     if constexpr (kNormals != kNone) {
-      if (!s.normals) {  // the mesh has none: zero, as FrameVertices says
-        for (std::size_t i = block; i < block_end; ++i) s.out_normals[s.order[i]] = glm::vec3(0.0f);
+      if (!normals) {  // the mesh has none: zero, as FrameVertices says
+        for (std::size_t i = block; i < block_end; ++i) out_normals[order[i]] = glm::vec3(0.0f);
         continue;
       }
+      inverse_lengths(length2, inverse);
       for (std::size_t i = block; i < block_end; ++i) {
-        const Float4& v = unnormalized[i - block];
-        const float nx = v[0], ny = v[1], nz = v[2];
-        const float length2 = nx * nx + ny * ny + nz * nz;
-        const float inverse = length2 > 0.0f ? 1.0f / std::sqrt(length2) : 0.0f;
-        s.out_normals[s.order[i]] = glm::vec3(nx * inverse, ny * inverse, nz * inverse);
+        const Float4 n = unnormalized[i - block] * inverse[i - block];
+        out_normals[order[i]] = glm::vec3(n[0], n[1], n[2]);
       }
     }
   }
