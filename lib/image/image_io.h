@@ -71,8 +71,9 @@ void draw_text(Image& image, int x, int y, const std::string& text, int size, gl
 inline constexpr int kMaxImageSize = 16384;
 
 // Starts loading the image codec module on another thread, so that its 0.2-0.3 s of dynamic
-// linking overlaps the caller's set-up (GL context, camera pass); the returned future waits for
-// it. Errors are left for the first real image call to report.
+// linking overlaps the caller's set-up (shaders, camera pass); the returned future waits for it.
+// Call it after creating the GL context: dlopen() takes one process-wide lock, so Mesa's load
+// would wait for all of this one. Errors are left for the first real image call to report.
 std::future<void> prefetch_image_codec();
 
 // Reads every pixel of an image file as floats. Throws InputError naming the file when it does

@@ -205,9 +205,12 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   };
 
   RenderSequenceReport report;
-  // The image codec links in while the context is made and the camera pass runs.
-  const std::future<void> codec_loading = prefetch_image_codec();
+  // The image codec links in on another thread once the context is made: begun before, it held
+  // the loader's lock, and the context's own dlopen() of Mesa and LLVM waited for the whole of
+  // OpenImageIO's (strace). An untextured asset's shaders and camera pass now overlap it; a
+  // textured one's Renderer waits for it to decode the textures.
   const std::unique_ptr<GlContext> context = create_gl_context(options.gl);
+  const std::future<void> codec_loading = prefetch_image_codec();
   report.gl = context->info();
   RenderSettings draw_settings = settings;
   draw_settings.views = rig ? static_cast<int>(options.cameras.size()) : 1;
