@@ -34,10 +34,29 @@ std::string with_define(const std::string& source, const std::string& name) {
   return source.substr(0, line_end + 1) + "#define " + name + "\n" + source.substr(line_end + 1);
 }
 
+// Which pass targets the passes write: normal + depth, ids (joint, mesh), uv. Only those are
+// made, drawn to, resolved and read back: llvmpipe pays for each target per sample, so a render
+// with one pass pays for one target, not three.
+std::array<bool, 3> pass_targets(const PassSet& passes) {
+  return {passes.depth || passes.normal, passes.joint || passes.mesh, passes.uv};
+}
+
 void set_draw_buffers(int count) {
   const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
                             GL_COLOR_ATTACHMENT3, GL_COLOR_ATTACHMENT4};
   glDrawBuffers(count, buffers);
+}
+
+// The draw's buffers with passes: colour, distance, then the pass targets in use (GL_NONE for the
+// others, whose fragment outputs are dropped); without `with_color`, the pass targets alone (the
+// resolve framebuffer).
+void set_pass_draw_buffers(const std::array<bool, 3>& targets, bool with_color) {
+  std::vector<GLenum> buffers;
+  if (with_color) buffers = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  const GLenum first = with_color ? GL_COLOR_ATTACHMENT2 : GL_COLOR_ATTACHMENT0;
+  for (int i = 0; i < 3; ++i)
+    buffers.push_back(targets[static_cast<size_t>(i)] ? first + static_cast<GLenum>(i) : GL_NONE);
+  glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
 }
 
 void check_framebuffer(const char* what) {
@@ -111,8 +130,13 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   if (passes) {
     const gl::Shader resolve_vertex = gl::compile_shader(
         GL_VERTEX_SHADER, shader_source("pass_resolve.vert"), "pass_resolve.vert");
-    const gl::Shader resolve_fragment = gl::compile_shader(
-        GL_FRAGMENT_SHADER, shader_source("pass_resolve.frag"), "pass_resolve.frag");
+    std::string resolve_source = shader_source("pass_resolve.frag");
+    const std::array<bool, 3> targets = pass_targets(settings.passes);
+    const char* target_defines[] = {"SKINBAKE_NORMAL_DEPTH", "SKINBAKE_IDS", "SKINBAKE_UV"};
+    for (size_t i = 0; i < 3; ++i)
+      if (targets[i]) resolve_source = with_define(resolve_source, target_defines[i]);
+    const gl::Shader resolve_fragment =
+        gl::compile_shader(GL_FRAGMENT_SHADER, resolve_source, "pass_resolve.frag");
     pass_resolve_program_ =
         gl::link_program({&resolve_vertex, &resolve_fragment}, {}, "pass resolve");
     resolve_vao_ = gl::make_vertex_array();
@@ -206,14 +230,20 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
   resolve_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
   resolve_fbo_ = make_framebuffer(resolve_color_.id(), resolve_distance_.id(), resolve_depth_.id());
+  const std::array<bool, 3> targets = pass_targets(settings.passes);
+  gl::Renderbuffer* const planes[] = {&pass_normal_depth_, &pass_ids_, &pass_uv_};
+  // The resolved planes: the draw's own targets without MSAA, pass_resolve.frag's with it.
+  auto make_planes = [&](GLenum first_attachment) {
+    for (size_t i = 0; i < 3; ++i) {
+      if (!targets[i]) continue;
+      *planes[i] = make_renderbuffer(1, kPassFormats[i], w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, first_attachment + static_cast<GLenum>(i),
+                                GL_RENDERBUFFER, planes[i]->id());
+    }
+  };
   if (passes && samples_ == 1) {  // drawn straight into the resolve framebuffer
-    pass_normal_depth_ = make_renderbuffer(1, kPassFormats[0], w, h);
-    pass_ids_ = make_renderbuffer(1, kPassFormats[1], w, h);
-    pass_uv_ = make_renderbuffer(1, kPassFormats[2], w, h);
-    const GLuint targets[] = {pass_normal_depth_.id(), pass_ids_.id(), pass_uv_.id()};
-    for (int i = 0; i < 3; ++i)
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, kPassAttachments[i], GL_RENDERBUFFER, targets[i]);
-    set_draw_buffers(5);
+    make_planes(GL_COLOR_ATTACHMENT2);
+    set_pass_draw_buffers(targets, true);
     check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");
   }
   if (samples_ > 1) {
@@ -222,28 +252,21 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     msaa_depth_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, w, h);
     msaa_fbo_ = make_framebuffer(msaa_color_.id(), msaa_distance_.id(), msaa_depth_.id());
     if (passes) {
-      ms_normal_depth_ = make_multisample_texture(samples_, kPassFormats[0], w, h);
-      ms_ids_ = make_multisample_texture(samples_, kPassFormats[1], w, h);
-      ms_uv_ = make_multisample_texture(samples_, kPassFormats[2], w, h);
-      const GLuint targets[] = {ms_normal_depth_.id(), ms_ids_.id(), ms_uv_.id()};
-      for (int i = 0; i < 3; ++i)
+      gl::Texture* const samples[] = {&ms_normal_depth_, &ms_ids_, &ms_uv_};
+      for (size_t i = 0; i < 3; ++i) {
+        if (!targets[i]) continue;
+        *samples[i] = make_multisample_texture(samples_, kPassFormats[i], w, h);
         glFramebufferTexture2D(GL_FRAMEBUFFER, kPassAttachments[i], GL_TEXTURE_2D_MULTISAMPLE,
-                               targets[i], 0);
-      set_draw_buffers(5);
+                               samples[i]->id(), 0);
+      }
+      set_pass_draw_buffers(targets, true);
       check_framebuffer("multisampled render pass");
-      // The resolved planes: sample 0 of each, drawn by pass_resolve.frag.
-      pass_normal_depth_ = make_renderbuffer(1, kPassFormats[0], w, h);
-      pass_ids_ = make_renderbuffer(1, kPassFormats[1], w, h);
-      pass_uv_ = make_renderbuffer(1, kPassFormats[2], w, h);
       GLuint id = 0;
       glGenFramebuffers(1, &id);
       pass_fbo_ = gl::Framebuffer(id);
       glBindFramebuffer(GL_FRAMEBUFFER, id);
-      const GLuint planes[] = {pass_normal_depth_.id(), pass_ids_.id(), pass_uv_.id()};
-      for (int i = 0; i < 3; ++i)
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_RENDERBUFFER,
-                                  planes[i]);
-      set_draw_buffers(3);
+      make_planes(GL_COLOR_ATTACHMENT0);  // sample 0 of each, drawn by pass_resolve.frag
+      set_pass_draw_buffers(targets, false);
       check_framebuffer("render pass resolve");
     }
   }
@@ -258,11 +281,9 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   for (Readback& slot : readbacks_) {
     pixel_buffer(slot.color, 16);
     pixel_buffer(slot.distance, 4);
-    if (passes) {
-      pixel_buffer(slot.normal_depth, 16);
-      pixel_buffer(slot.ids, 4);
-      pixel_buffer(slot.uv, 8);
-    }
+    if (targets[0]) pixel_buffer(slot.normal_depth, 16);
+    if (targets[1]) pixel_buffer(slot.ids, 4);
+    if (targets[2]) pixel_buffer(slot.uv, 8);
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
   SKINBAKE_GL_CHECK("setting up the renderer");
@@ -316,12 +337,11 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
   const float zeros[4] = {0, 0, 0, 0};
   glClearBufferfv(GL_COLOR, 1, zeros);
-  if (passes) {
-    const GLuint no_ids[4] = {0, 0, 0, 0};
-    glClearBufferfv(GL_COLOR, 2, zeros);
-    glClearBufferuiv(GL_COLOR, 3, no_ids);
-    glClearBufferfv(GL_COLOR, 4, zeros);
-  }
+  const std::array<bool, 3> targets = pass_targets(settings_.passes);
+  const GLuint no_ids[4] = {0, 0, 0, 0};
+  if (targets[0]) glClearBufferfv(GL_COLOR, 2, zeros);
+  if (targets[1]) glClearBufferuiv(GL_COLOR, 3, no_ids);
+  if (targets[2]) glClearBufferfv(GL_COLOR, 4, zeros);
   glClear(GL_DEPTH_BUFFER_BIT);
 
   glUseProgram(program_.id());
@@ -410,6 +430,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
       const GLuint textures[] = {ms_normal_depth_.id(), ms_ids_.id(), ms_uv_.id()};
       const char* names[] = {"u_normal_depth", "u_ids", "u_uv"};
       for (int i = 0; i < 3; ++i) {
+        if (!targets[static_cast<size_t>(i)]) continue;
         glActiveTexture(GL_TEXTURE1 + i);
         glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, textures[i]);
         glUniform1i(glGetUniformLocation(pass_resolve_program_.id(), names[i]), 1 + i);

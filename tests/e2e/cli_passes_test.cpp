@@ -188,6 +188,40 @@ TEST(CliPasses, TheDominantJointChangesWhereTheInterpolatedWeightsCross) {
   }
 }
 
+TEST(CliPasses, EachPassAloneEqualsItsFileFromTheFullSet) {
+  // The draw makes only the targets its passes need (renderer.cpp pass_targets): a pass asked
+  // alone, or beside one sharing its target, must give the same bytes as in the full set. The
+  // joint pass adds a geometry stage, after which llvmpipe interpolates a few pixels' depth a
+  // couple of float steps apart (2.9e-6 m at 3 m on the tube), so each list is compared with the
+  // full set of the same stages: with the joint pass, or with every other.
+  test::TempDir dir;
+  const std::string tube = (test::source_dir() / "examples/tube/tube.gltf").string();
+  for (const char* msaa : {"1", "4"}) {
+    auto render = [&](const std::string& passes) {
+      const fs::path out = dir / fmt::format("{}-{}", passes, msaa);
+      const auto r = run_skinbake({"render", tube, out.string(), "--size", "64x48", "--frames",
+                                   "0-2", "--msaa", msaa, "--passes", passes, "--quiet"});
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      return out;
+    };
+    const fs::path all = render("depth,normal,joint,mesh,uv");
+    const fs::path all_but_joint = render("depth,normal,mesh,uv");
+    for (const char* passes : {"depth", "normal", "mesh", "uv", "joint", "joint,uv"}) {
+      const fs::path some = render(passes);
+      const fs::path full = std::string(passes).find("joint") == 0 ? all : all_but_joint;
+      int compared = 0;
+      for (const auto& entry : fs::directory_iterator(some)) {
+        const std::string name = entry.path().filename().string();
+        if (name == "manifest.json") continue;  // it lists the passes asked for
+        EXPECT_EQ(test::read_file(entry.path()), test::read_file(full / name))
+            << name << " of --passes " << passes << " --msaa " << msaa;
+        ++compared;
+      }
+      EXPECT_GE(compared, 6) << passes;  // 3 frames, each with at least one pass file
+    }
+  }
+}
+
 TEST(CliPasses, BadPassListsAreRefusedAndShardsMergeWithTheirPasses) {
   test::TempDir dir;
   const std::string tube = (test::source_dir() / "examples/tube/tube.gltf").string();
