@@ -214,6 +214,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   report.gl = context->info();
   RenderSettings draw_settings = settings;
   draw_settings.views = rig ? static_cast<int>(options.cameras.size()) : 1;
+  // The eye distance is read back only for what reads it: EXR's Z channel and the annotations'
+  // visibility test and silhouette box.
+  draw_settings.distance = (options.depth && options.format == ImageFormat::kExr) ||
+                           options.annotations || !options.coco.empty();
   Renderer renderer(scene, draw_settings, diagnostics);
   std::unique_ptr<Renderer> second;
   if (!options.second_pass_colors.empty()) {

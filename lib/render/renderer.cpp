@@ -41,21 +41,22 @@ std::array<bool, 3> pass_targets(const PassSet& passes) {
   return {passes.depth || passes.normal, passes.joint || passes.mesh, passes.uv};
 }
 
-void set_draw_buffers(int count) {
-  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2,
-                            GL_COLOR_ATTACHMENT3, GL_COLOR_ATTACHMENT4};
-  glDrawBuffers(count, buffers);
+// The draw's buffers: colour, the eye distance if asked for, then the pass targets in use.
+// GL_NONE drops a fragment output, and must stand for every attachment left out (GL 3.3 calls a
+// draw buffer naming a missing attachment incomplete).
+void set_draw_buffers(bool distance, const std::array<bool, 3>& targets = {}) {
+  std::vector<GLenum> buffers = {GL_COLOR_ATTACHMENT0,
+                                 distance ? GLenum{GL_COLOR_ATTACHMENT1} : GLenum{GL_NONE}};
+  if (targets[0] || targets[1] || targets[2])
+    for (GLenum i = 0; i < 3; ++i)
+      buffers.push_back(targets[i] ? GL_COLOR_ATTACHMENT2 + i : GL_NONE);
+  glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
 }
 
-// The draw's buffers with passes: colour, distance, then the pass targets in use (GL_NONE for the
-// others, whose fragment outputs are dropped); without `with_color`, the pass targets alone (the
-// resolve framebuffer).
-void set_pass_draw_buffers(const std::array<bool, 3>& targets, bool with_color) {
+// The resolved pass planes' buffers: the pass targets in use, from attachment 0.
+void set_resolve_draw_buffers(const std::array<bool, 3>& targets) {
   std::vector<GLenum> buffers;
-  if (with_color) buffers = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  const GLenum first = with_color ? GL_COLOR_ATTACHMENT2 : GL_COLOR_ATTACHMENT0;
-  for (int i = 0; i < 3; ++i)
-    buffers.push_back(targets[static_cast<size_t>(i)] ? first + static_cast<GLenum>(i) : GL_NONE);
+  for (GLenum i = 0; i < 3; ++i) buffers.push_back(targets[i] ? GL_COLOR_ATTACHMENT0 + i : GL_NONE);
   glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
 }
 
@@ -83,15 +84,16 @@ gl::Renderbuffer make_renderbuffer(int samples, GLenum format, int width, int he
   return gl::Renderbuffer(id);
 }
 
+// `distance` may be 0: no eye-distance plane.
 gl::Framebuffer make_framebuffer(GLuint color, GLuint distance, GLuint depth) {
   GLuint id = 0;
   glGenFramebuffers(1, &id);
   glBindFramebuffer(GL_FRAMEBUFFER, id);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, distance);
+  if (distance)
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, distance);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-  const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glDrawBuffers(2, buffers);
+  set_draw_buffers(distance != 0);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw GlContextError("this GL cannot make the render framebuffer (RGBA16F + R32F + depth)");
   return gl::Framebuffer(id);
@@ -227,7 +229,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   views_ = std::max(1, settings.views);
   const int w = settings.width, h = settings.height;
   resolve_color_ = make_renderbuffer(1, GL_RGBA16F, w, h);
-  resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
+  if (settings.distance) resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
   resolve_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
   resolve_fbo_ = make_framebuffer(resolve_color_.id(), resolve_distance_.id(), resolve_depth_.id());
   const std::array<bool, 3> targets = pass_targets(settings.passes);
@@ -243,12 +245,12 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   };
   if (passes && samples_ == 1) {  // drawn straight into the resolve framebuffer
     make_planes(GL_COLOR_ATTACHMENT2);
-    set_pass_draw_buffers(targets, true);
+    set_draw_buffers(settings.distance, targets);
     check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");
   }
   if (samples_ > 1) {
     msaa_color_ = make_renderbuffer(samples_, GL_RGBA16F, w, h);
-    msaa_distance_ = make_renderbuffer(samples_, GL_R32F, w, h);
+    if (settings.distance) msaa_distance_ = make_renderbuffer(samples_, GL_R32F, w, h);
     msaa_depth_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, w, h);
     msaa_fbo_ = make_framebuffer(msaa_color_.id(), msaa_distance_.id(), msaa_depth_.id());
     if (passes) {
@@ -259,14 +261,14 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
         glFramebufferTexture2D(GL_FRAMEBUFFER, kPassAttachments[i], GL_TEXTURE_2D_MULTISAMPLE,
                                samples[i]->id(), 0);
       }
-      set_pass_draw_buffers(targets, true);
+      set_draw_buffers(settings.distance, targets);
       check_framebuffer("multisampled render pass");
       GLuint id = 0;
       glGenFramebuffers(1, &id);
       pass_fbo_ = gl::Framebuffer(id);
       glBindFramebuffer(GL_FRAMEBUFFER, id);
       make_planes(GL_COLOR_ATTACHMENT0);  // sample 0 of each, drawn by pass_resolve.frag
-      set_pass_draw_buffers(targets, false);
+      set_resolve_draw_buffers(targets);
       check_framebuffer("render pass resolve");
     }
   }
@@ -280,7 +282,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   };
   for (Readback& slot : readbacks_) {
     pixel_buffer(slot.color, 16);
-    pixel_buffer(slot.distance, 4);
+    if (settings.distance) pixel_buffer(slot.distance, 4);
     if (targets[0]) pixel_buffer(slot.normal_depth, 16);
     if (targets[1]) pixel_buffer(slot.ids, 4);
     if (targets[2]) pixel_buffer(slot.uv, 8);
@@ -336,7 +338,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
                      settings_.background.a);
   glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
   const float zeros[4] = {0, 0, 0, 0};
-  glClearBufferfv(GL_COLOR, 1, zeros);
+  if (settings_.distance) glClearBufferfv(GL_COLOR, 1, zeros);
   const std::array<bool, 3> targets = pass_targets(settings_.passes);
   const GLuint no_ids[4] = {0, 0, 0, 0};
   if (targets[0]) glClearBufferfv(GL_COLOR, 2, zeros);
@@ -411,10 +413,11 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   }
   glBindVertexArray(0);
 
-  if (samples_ > 1) {  // resolve both colour attachments
+  if (samples_ > 1) {  // resolve the colour and the distance
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_.id());
     for (GLenum attachment : {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1}) {
+      if (attachment == GL_COLOR_ATTACHMENT1 && !settings_.distance) continue;
       glReadBuffer(attachment);
       const GLenum none = GL_NONE;
       const GLenum draw_buffers[] = {attachment == GL_COLOR_ATTACHMENT0 ? attachment : none,
@@ -422,7 +425,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
       glDrawBuffers(2, draw_buffers);
       glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
-    set_draw_buffers(2);
+    set_draw_buffers(settings_.distance);
     if (passes) {  // sample 0 of each pass, by pass_resolve.frag
       glBindFramebuffer(GL_FRAMEBUFFER, pass_fbo_.id());
       glDisable(GL_DEPTH_TEST);
@@ -453,7 +456,8 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
     glReadPixels(0, 0, w, h, format, type, nullptr);
   };
   read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT0, slot.color.id(), GL_RGBA, GL_FLOAT);
-  read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
+  if (settings_.distance)
+    read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
   if (passes) {
     const GLuint fbo = samples_ > 1 ? pass_fbo_.id() : resolve_fbo_.id();
     const GLenum first = samples_ > 1 ? GL_COLOR_ATTACHMENT0 : GL_COLOR_ATTACHMENT2;
@@ -508,7 +512,7 @@ std::vector<Image> Renderer::retrieve_views(std::vector<PassPlanes>* passes) {
     image.width = w;
     image.height = h;
     copy_channels(slot.color.id(), w, h, 4, 0, 4, image.rgba);
-    copy_channels(slot.distance.id(), w, h, 1, 0, 1, image.depth);
+    if (settings_.distance) copy_channels(slot.distance.id(), w, h, 1, 0, 1, image.depth);
     if (passes && settings_.passes.any()) {  // straight from the pixel buffers into the planes
       const PassSet& set = settings_.passes;
       PassPlanes& planes = passes->emplace_back();

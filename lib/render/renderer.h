@@ -41,6 +41,9 @@ struct RenderSettings {
   // pixel's first sample, never a mean of samples.
   PassSet passes;
   int views = 1;  // the most cameras one submit() draws
+  // Whether images carry Image::depth, the eye distance (EXR --depth and annotations read it).
+  // Without it the draw has one target less to store per sample, resolve and read back.
+  bool distance = true;
 };
 
 class Renderer {
@@ -58,8 +61,8 @@ class Renderer {
   void submit(const Pose& pose, const std::vector<Camera>& cameras);
   void submit(const Pose& pose, const Camera& camera) { submit(pose, std::vector{camera}); }
   // Waits for the oldest queued frame and returns its images, one per camera; depth holds
-  // eye-space distance (0 where nothing was drawn). With passes, `passes` gets one PassPlanes
-  // per camera.
+  // eye-space distance (0 where nothing was drawn), or is empty without RenderSettings::distance.
+  // With passes, `passes` gets one PassPlanes per camera.
   std::vector<Image> retrieve_views(std::vector<PassPlanes>* passes = nullptr);
   Image retrieve(PassPlanes* passes = nullptr);  // a frame submitted with one camera
   int in_flight() const { return in_flight_; }
