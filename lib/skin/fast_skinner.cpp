@@ -58,10 +58,13 @@ bool similarities_of_one_scale(const std::vector<glm::dmat4>& skin) {
 // What one chunk of one group needs. Vertices are in prepared order; `order` maps them back.
 struct Span {
   const float* palette;
-  const std::uint16_t* joints;  // `influences` per vertex
-  const float* weights;         // `influences` per vertex
-  const float* positions;       // 3 per vertex
-  const float* normals;         // 3 per vertex, or null
+  // `influences` per vertex: each joint's palette entry as a float offset (kEntry * joint), so
+  // that the kernel adds it to the palette without widening or scaling an index (four
+  // instructions less per influence than a 16-bit joint index: perf annotate).
+  const std::uint32_t* entries;
+  const float* weights;    // `influences` per vertex
+  const float* positions;  // 3 per vertex
+  const float* normals;    // 3 per vertex, or null
   // The palette's joints are similarities of one scale, so that each normal matrix is the skin
   // matrix over that scale squared: normals then come from the blended skin matrix.
   bool normals_from_skin;
@@ -143,16 +146,16 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   for (std::size_t block = 0; block < s.count; block += kNormalBlock) {
     const std::size_t block_end = std::min(s.count, block + kNormalBlock);
     for (std::size_t i = block; i < block_end; ++i) {
-      const std::uint16_t* joints = s.joints + K * i;
+      const std::uint32_t* entries = s.entries + K * i;
       const float* weights = s.weights + K * i;
       // m: the blended skin matrix's columns; nm: the blended normal matrix's.
-      const float* first = s.palette + kEntry * joints[0];
+      const float* first = s.palette + entries[0];
       Float8 m_lo = weights[0] * load8(first), m_hi = weights[0] * load8(first + 8);
       Float8 nm_lo{}, nm_hi{};
       if constexpr (kNormals == kOwnMatrix)
         nm_lo = weights[0] * load8(first + 16), nm_hi = weights[0] * load8(first + 24);
       for (int k = 1; k < K; ++k) {
-        const float* entry = s.palette + kEntry * joints[k];
+        const float* entry = s.palette + entries[k];
         m_lo += weights[k] * load8(entry);
         m_hi += weights[k] * load8(entry + 8);
         if constexpr (kNormals == kOwnMatrix) {
@@ -232,8 +235,8 @@ struct FastSkinner::Prepared {
   std::vector<float> normals;        // the same, or empty
   struct Group {
     int influences;
-    std::size_t begin, end;  // prepared vertices
-    std::vector<std::uint16_t> joints;
+    std::size_t begin, end;              // prepared vertices
+    std::vector<std::uint32_t> entries;  // Span::entries
     std::vector<float> weights;
   };
   std::vector<Group> groups;
@@ -278,7 +281,7 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
         if (static_cast<int>(influences[v].size()) != k) continue;
         p.order.push_back(static_cast<std::uint32_t>(v));
         for (const auto& [joint, weight] : influences[v]) {
-          group.joints.push_back(joint);
+          group.entries.push_back(static_cast<std::uint32_t>(kEntry) * joint);
           group.weights.push_back(weight);
         }
       }
@@ -396,7 +399,7 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input,
     if (begin >= end) continue;
     const std::size_t k = static_cast<std::size_t>(group.influences);
     const Span span{input.palettes[palette_slot(chunk.mesh)].data(),
-                    group.joints.data() + k * (begin - group.begin),
+                    group.entries.data() + k * (begin - group.begin),
                     group.weights.data() + k * (begin - group.begin),
                     positions + 3 * (begin - chunk.begin),
                     normals ? normals + 3 * (begin - chunk.begin) : nullptr,
