@@ -119,12 +119,25 @@ enum Normals { kNone, kOwnMatrix, kFromSkin };
 // the blend (perf annotate): the block's inverse lengths are eight-wide (inverse_lengths).
 constexpr std::size_t kNormalBlock = 16;
 
-// 1 / sqrt(length2[j]) for a block, 0 where length2[j] is 0: eight lanes at a time. GCC turns
-// the per-lane square roots of a vector into one vsqrtps (with -fno-math-errno); a plain loop over
-// the block stayed scalar, the select keeping the vectorizer away.
-inline __attribute__((always_inline)) void inverse_lengths(const float* length2, float* inverse) {
+// Pairwise sums within each half: (a0+a1, a2+a3, b0+b1, b2+b3 | a4+a5, a6+a7, b4+b5, b6+b7),
+// AVX's vhaddps.
+inline __attribute__((always_inline)) Float8 pair_sums(const Float8& a, const Float8& b) {
+  return __builtin_shufflevector(a, b, 0, 2, 8, 10, 4, 6, 12, 14) +
+         __builtin_shufflevector(a, b, 1, 3, 9, 11, 5, 7, 13, 15);
+}
+
+// 1 / |v| for a block of vectors (x, y, z, 0), 0 where |v| is 0, eight at a time: squared lengths
+// by two rounds of pair sums over four registers of two vectors each, then one square root and
+// one division for all eight (GCC turns per-lane square roots into vsqrtps with -fno-math-errno;
+// a plain loop over the block stayed scalar).
+inline __attribute__((always_inline)) void inverse_lengths(const Float4* v, float* inverse) {
   for (std::size_t b = 0; b < kNormalBlock; b += 8) {
-    const Float8 x = load8(length2 + b);
+    const float* f = reinterpret_cast<const float*>(v + b);
+    Float8 p[4];
+    for (int k = 0; k < 4; ++k) p[k] = load8(f + 8 * k), p[k] *= p[k];
+    // (|v0|², |v2|², |v4|², |v6|² | |v1|², |v3|², |v5|², |v7|²), then back in order.
+    const Float8 mixed = pair_sums(pair_sums(p[0], p[1]), pair_sums(p[2], p[3]));
+    const Float8 x = __builtin_shufflevector(mixed, mixed, 0, 4, 1, 5, 2, 6, 3, 7);
     Float8 root;
     for (int lane = 0; lane < 8; ++lane) root[lane] = std::sqrt(x[lane]);
     const Float8 selected = x > 0.0f ? 1.0f / root : Float8{};
@@ -140,8 +153,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   glm::vec3* const out_positions = s.out_positions;
   glm::vec3* const out_normals = s.out_normals;
   const float* const normals = s.normals;
-  Float4 unnormalized[kNormalBlock];
-  float length2[kNormalBlock] = {};  // past a short last block: earlier values, unused
+  Float4 unnormalized[kNormalBlock] = {};  // past a short last block: earlier values, unused
   float inverse[kNormalBlock];
   for (std::size_t block = 0; block < s.count; block += kNormalBlock) {
     const std::size_t block_end = std::min(s.count, block + kNormalBlock);
@@ -171,8 +183,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
         const Float4 n = kNormals == kOwnMatrix
                              ? transform(nm_lo, nm_hi, load8(normals + 3 * i), 0.0f)
                              : transform(m_lo, m_hi, load8(normals + 3 * i), 0.0f);
-        unnormalized[i - block] = n;
-        length2[i - block] = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+        unnormalized[i - block] = n;  // its fourth lane is 0: every palette column's is
       }
     }
     if constexpr (kNormals != kNone) {
@@ -180,7 +191,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
         for (std::size_t i = block; i < block_end; ++i) out_normals[order[i]] = glm::vec3(0.0f);
         continue;
       }
-      inverse_lengths(length2, inverse);
+      inverse_lengths(unnormalized, inverse);
       for (std::size_t i = block; i < block_end; ++i) {
         const Float4 n = unnormalized[i - block] * inverse[i - block];
         out_normals[order[i]] = glm::vec3(n[0], n[1], n[2]);
