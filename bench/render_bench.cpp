@@ -69,6 +69,7 @@ void BM_Draw(benchmark::State& state, const std::string& asset, int format) {
   RenderSettings settings;
   settings.width = settings.height = static_cast<int>(state.range(0));
   settings.msaa = 4;
+  settings.distance = false;  // as `skinbake render` to PNG draws: no eye-distance plane
   Renderer renderer(*scene, settings, diagnostics);
   const Camera camera = auto_camera(renderer, *scene);
   std::filesystem::create_directories(kOut);
