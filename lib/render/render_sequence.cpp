@@ -214,10 +214,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   report.gl = context->info();
   RenderSettings draw_settings = settings;
   draw_settings.views = rig ? static_cast<int>(options.cameras.size()) : 1;
-  // The eye distance is read back only for what reads it: EXR's Z channel and the annotations'
-  // visibility test and silhouette box.
-  draw_settings.distance = (options.depth && options.format == ImageFormat::kExr) ||
-                           options.annotations || !options.coco.empty();
+  // Per-frame labels (--annotations, --coco) read the eye distance: visibility, silhouette box.
+  const bool annotate = options.annotations || !options.coco.empty();
+  // The eye distance is read back only for what reads it: EXR's Z channel and the labels.
+  draw_settings.distance = (options.depth && options.format == ImageFormat::kExr) || annotate;
   Renderer renderer(scene, draw_settings, diagnostics);
   std::unique_ptr<Renderer> second;
   if (!options.second_pass_colors.empty()) {
@@ -355,7 +355,6 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   }
   // Annotations: the keypoints and the epsilon are fixed for the run; each frame's 3D box comes
   // from the fast CPU skinner (positions only), once for all views, not a second GPU pass.
-  const bool annotate = options.annotations || !options.coco.empty();
   KeypointSet keypoints;
   std::unique_ptr<CocoWriter> coco;
   std::unique_ptr<ThreadPool> annotation_pool;

@@ -104,6 +104,7 @@ gl::Framebuffer make_framebuffer(GLuint color, GLuint distance, GLuint depth) {
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnostics& diagnostics)
     : scene_(scene), settings_(settings), skinner_(scene, all_meshes(scene), settings.skinning) {
   const bool passes = settings.passes.any();
+  pass_targets_ = pass_targets(settings.passes);
   // The joint pass alone needs the geometry stage (render.geom): the others leave it out.
   auto source = [&](const char* name) {
     std::string text = shader_source(name);
@@ -133,10 +134,9 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     const gl::Shader resolve_vertex = gl::compile_shader(
         GL_VERTEX_SHADER, shader_source("pass_resolve.vert"), "pass_resolve.vert");
     std::string resolve_source = shader_source("pass_resolve.frag");
-    const std::array<bool, 3> targets = pass_targets(settings.passes);
     const char* target_defines[] = {"SKINBAKE_NORMAL_DEPTH", "SKINBAKE_IDS", "SKINBAKE_UV"};
     for (size_t i = 0; i < 3; ++i)
-      if (targets[i]) resolve_source = with_define(resolve_source, target_defines[i]);
+      if (pass_targets_[i]) resolve_source = with_define(resolve_source, target_defines[i]);
     const gl::Shader resolve_fragment =
         gl::compile_shader(GL_FRAGMENT_SHADER, resolve_source, "pass_resolve.frag");
     pass_resolve_program_ =
@@ -232,7 +232,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   if (settings.distance) resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
   resolve_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
   resolve_fbo_ = make_framebuffer(resolve_color_.id(), resolve_distance_.id(), resolve_depth_.id());
-  const std::array<bool, 3> targets = pass_targets(settings.passes);
+  const std::array<bool, 3>& targets = pass_targets_;
   gl::Renderbuffer* const planes[] = {&pass_normal_depth_, &pass_ids_, &pass_uv_};
   // The resolved planes: the draw's own targets without MSAA, pass_resolve.frag's with it.
   auto make_planes = [&](GLenum first_attachment) {
@@ -339,7 +339,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
   const float zeros[4] = {0, 0, 0, 0};
   if (settings_.distance) glClearBufferfv(GL_COLOR, 1, zeros);
-  const std::array<bool, 3> targets = pass_targets(settings_.passes);
+  const std::array<bool, 3>& targets = pass_targets_;
   const GLuint no_ids[4] = {0, 0, 0, 0};
   if (targets[0]) glClearBufferfv(GL_COLOR, 2, zeros);
   if (targets[1]) glClearBufferuiv(GL_COLOR, 3, no_ids);
@@ -461,11 +461,9 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   if (passes) {
     const GLuint fbo = samples_ > 1 ? pass_fbo_.id() : resolve_fbo_.id();
     const GLenum first = samples_ > 1 ? GL_COLOR_ATTACHMENT0 : GL_COLOR_ATTACHMENT2;
-    const PassSet& set = settings_.passes;
-    if (set.depth || set.normal) read(fbo, first, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
-    if (set.joint || set.mesh)
-      read(fbo, first + 1, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
-    if (set.uv) read(fbo, first + 2, slot.uv.id(), GL_RG, GL_FLOAT);
+    if (targets[0]) read(fbo, first, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
+    if (targets[1]) read(fbo, first + 1, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
+    if (targets[2]) read(fbo, first + 2, slot.uv.id(), GL_RG, GL_FLOAT);
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }

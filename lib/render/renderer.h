@@ -101,6 +101,8 @@ class Renderer {
       resolve_depth_;
   // Passes: the draw's targets (multisampled textures with MSAA, read through
   // pass_resolve_program_; else renderbuffers on resolve_fbo_) and the resolved planes.
+  // Which of the three targets below exist (normal + depth, ids, uv): those the passes need.
+  std::array<bool, 3> pass_targets_{};
   gl::Texture ms_normal_depth_, ms_ids_, ms_uv_;
   gl::Framebuffer pass_fbo_;
   gl::Renderbuffer pass_normal_depth_, pass_ids_, pass_uv_;
