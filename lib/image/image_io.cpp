@@ -204,6 +204,29 @@ WrittenFile encode_and_write(const std::filesystem::path& path, const EncodeInpu
   return WrittenFile{encoded.size(), sha256_hex(encoded.data(), encoded.size())};
 }
 
+// Linear samples with associated alpha (RGBA floats) to 8-bit sRGB with straight alpha, undone
+// in linear light before the encoding; with 3 channels the colour stays composited over black
+// (JPEG has no alpha). The channel count is a constant so that the copies below are one move.
+template <int channels>
+void to_srgb8(const float* rgba, size_t pixels, std::uint8_t* bytes) {
+  const SrgbTables& srgb = srgb_tables();
+  for (size_t p = 0; p < pixels; ++p, rgba += 4, bytes += channels) {
+    // A rendered frame is mostly background, where a pixel repeats its left neighbour bit for
+    // bit: its bytes are the neighbour's, without the division and the four table walks.
+    if (p > 0 && std::memcmp(rgba, rgba - 4, 4 * sizeof(float)) == 0) {
+      std::memcpy(bytes, bytes - channels, channels);
+      continue;
+    }
+    const float alpha = rgba[3];
+    const float unassociate = channels == 4 && alpha > 0.0f && alpha < 1.0f ? 1 / alpha : 1;
+    for (int c = 0; c < 3; ++c) bytes[c] = srgb.encode(rgba[c] * unassociate);
+    if (channels == 4)  // alpha is linear: rounded to the nearest of 256 levels
+      bytes[3] = !(alpha > 0.0f) ? 0
+                 : alpha >= 1.0f ? 255
+                                 : static_cast<std::uint8_t>(alpha * 255.0f + 0.5f);
+  }
+}
+
 }  // namespace
 
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
@@ -212,32 +235,25 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
   const size_t pixels = static_cast<size_t>(image.width) * image.height;
   EncodeInput input{format, image.width, image.height, 4, nullptr, nullptr, png_compression};
   std::vector<float> floats;
-  std::vector<std::uint8_t> bytes;
+  std::unique_ptr<std::uint8_t[]> bytes;
   if (format == ImageFormat::kExr) {
     input.channels = with_depth && image.depth.size() == pixels ? 5 : 4;
-    floats.resize(pixels * input.channels);
-    for (size_t p = 0; p < pixels; ++p) {
-      for (int c = 0; c < 4; ++c) floats[p * input.channels + c] = image.rgba[p * 4 + c];
-      if (input.channels == 5) floats[p * 5 + 4] = image.depth[p];
+    input.floats = image.rgba.data();
+    if (input.channels == 5) {  // interleaved with the depth
+      floats.resize(pixels * 5);
+      for (size_t p = 0; p < pixels; ++p) {
+        for (int c = 0; c < 4; ++c) floats[p * 5 + c] = image.rgba[p * 4 + c];
+        floats[p * 5 + 4] = image.depth[p];
+      }
+      input.floats = floats.data();
     }
-    input.floats = floats.data();
   } else {
     input.channels = format == ImageFormat::kJpeg ? 3 : 4;  // JPEG has no alpha
-    bytes.resize(pixels * input.channels);
-    const SrgbTables& srgb = srgb_tables();
-    for (size_t p = 0; p < pixels; ++p) {
-      // Straight alpha, undone in linear light before the sRGB encoding (JPEG keeps the colour
-      // composited over black).
-      const float alpha = image.rgba[p * 4 + 3];
-      const float unassociate = input.channels == 4 && alpha > 0.0f && alpha < 1.0f ? 1 / alpha : 1;
-      for (int c = 0; c < 3; ++c)
-        bytes[p * input.channels + c] = srgb.encode(image.rgba[p * 4 + c] * unassociate);
-      if (input.channels == 4)  // alpha is linear: rounded to the nearest of 256 levels
-        bytes[p * 4 + 3] = !(alpha > 0.0f) ? 0
-                           : alpha >= 1.0f ? 255
-                                           : static_cast<std::uint8_t>(alpha * 255.0f + 0.5f);
-    }
-    input.bytes = bytes.data();
+    // Not value-initialized: every byte is written below, and zeroing the 4 MB of a 1024x1024
+    // frame first was one more pass over memory, page faults included.
+    bytes = std::make_unique_for_overwrite<std::uint8_t[]>(pixels * input.channels);
+    (input.channels == 4 ? to_srgb8<4> : to_srgb8<3>)(image.rgba.data(), pixels, bytes.get());
+    input.bytes = bytes.get();
   }
   return encode_and_write(path, input);
 }

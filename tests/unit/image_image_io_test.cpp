@@ -69,6 +69,49 @@ TEST(ImageIo, SamePixelsGiveSameBytes) {
   EXPECT_EQ(test::read_file(dir / "a.png"), test::read_file(dir / "b.png"));
 }
 
+// write_image copies a pixel's bytes from its left neighbour when their floats are equal: runs of
+// repeats broken by pixels that differ in one channel only, or only in alpha, must each come out
+// as their own sRGB codes with straight alpha (PNG and TIFF, both lossless).
+TEST(ImageIo, EveryPixelIsEncodedOnItsOwnBetweenRepeats) {
+  Image image;
+  image.width = 29;
+  image.height = 3;
+  const size_t pixels = static_cast<size_t>(image.width) * image.height;
+  image.rgba.resize(pixels * 4);
+  // The stored (associated) values change one at a time, alpha on its own included.
+  float pixel[4] = {0.1f, 0.2f, 0.3f, 1.0f};
+  for (size_t p = 0; p < pixels; ++p) {
+    if (p % 3 != 0) {  // otherwise the previous pixel again
+      const size_t c = p % 4;
+      pixel[c] = c == 3 ? (p % 8 < 4   ? 0.5f
+                           : p % 8 < 6 ? 1.0f
+                                       : 0.0f)
+                        : std::fmod(pixel[c] + 0.137f, 0.5f);
+    }
+    std::copy_n(pixel, 4, &image.rgba[p * 4]);
+  }
+  test::TempDir dir;
+  write_image(dir / "a.png", ImageFormat::kPng, image, false);
+  write_image(dir / "a.tif", ImageFormat::kTiff, image, false);
+  const test::ReadImage png = test::read_image(dir / "a.png", true);
+  const test::ReadImage tif = test::read_image(dir / "a.tif", true);
+  ASSERT_EQ(png.channels, 4);
+  size_t wrong = 0;
+  for (size_t p = 0; p < pixels; ++p) {
+    const int x = static_cast<int>(p % image.width), y = static_cast<int>(p / image.width);
+    const float alpha = image.rgba[p * 4 + 3];
+    for (int c = 0; c < 4; ++c) {
+      const float linear = image.rgba[p * 4 + c];
+      const int expected = c == 3                         ? static_cast<int>(alpha * 255 + 0.5f)
+                           : alpha > 0.0f && alpha < 1.0f ? linear_to_srgb8(linear / alpha)
+                                                          : linear_to_srgb8(linear);
+      wrong += std::lround(png.at(x, y, c) * 255) != expected;
+      wrong += std::lround(tif.at(x, y, c) * 255) != expected;
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+}
+
 TEST(ImageIo, WriterPoolWritesAndReportsErrors) {
   test::TempDir dir;
   {
