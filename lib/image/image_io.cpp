@@ -204,9 +204,7 @@ WrittenFile encode_and_write(const std::filesystem::path& path, const EncodeInpu
   return WrittenFile{encoded.size(), sha256_hex(encoded.data(), encoded.size())};
 }
 
-// Linear samples with associated alpha (RGBA floats) to 8-bit sRGB with straight alpha, undone
-// in linear light before the encoding; with 3 channels the colour stays composited over black
-// (JPEG has no alpha). The channel count is a constant so that the copies below are one move.
+// rgba_to_srgb8 for a channel count known at compile time, so that the copies below are one move.
 template <int channels>
 void to_srgb8(const float* rgba, size_t pixels, std::uint8_t* bytes) {
   const SrgbTables& srgb = srgb_tables();
@@ -228,6 +226,10 @@ void to_srgb8(const float* rgba, size_t pixels, std::uint8_t* bytes) {
 }
 
 }  // namespace
+
+void rgba_to_srgb8(const float* rgba, size_t pixels, int channels, std::uint8_t* out) {
+  (channels == 4 ? to_srgb8<4> : to_srgb8<3>)(rgba, pixels, out);
+}
 
 WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, const Image& image,
                         bool with_depth, int png_compression) {
@@ -252,7 +254,7 @@ WrittenFile write_image(const std::filesystem::path& path, ImageFormat format, c
     // Not value-initialized: every byte is written below, and zeroing the 4 MB of a 1024x1024
     // frame first was one more pass over memory, page faults included.
     bytes = std::make_unique_for_overwrite<std::uint8_t[]>(pixels * input.channels);
-    (input.channels == 4 ? to_srgb8<4> : to_srgb8<3>)(image.rgba.data(), pixels, bytes.get());
+    rgba_to_srgb8(image.rgba.data(), pixels, input.channels, bytes.get());
     input.bytes = bytes.get();
   }
   return encode_and_write(path, input);

@@ -95,6 +95,10 @@ float linear_to_srgb(float linear);
 // The 8-bit sRGB code of a linear value: lround(linear_to_srgb(linear) * 255), from tables (a
 // 1024² frame has 3 M samples, and std::pow per sample cost more than deflating them). NaN -> 0.
 std::uint8_t linear_to_srgb8(float linear);
+// `pixels` linear RGBA samples with associated alpha (as rendered) to 8-bit sRGB codes in `out`
+// (pixels * channels bytes): with 4 channels the alpha is kept, straight (undone in linear light
+// before the encoding); with 3 the colour stays composited over black and alpha is dropped.
+void rgba_to_srgb8(const float* rgba, std::size_t pixels, int channels, std::uint8_t* out);
 // Its inverse, per channel.
 float srgb_to_linear(float srgb);
 glm::vec3 srgb_to_linear(glm::vec3 srgb);

@@ -65,8 +65,7 @@ VideoWriter::~VideoWriter() {
 void VideoWriter::add(const Image& image) {
   const size_t pixels = static_cast<size_t>(width_) * height_;
   std::vector<std::uint8_t> rgb(pixels * 3);
-  for (size_t p = 0; p < pixels; ++p)
-    for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = linear_to_srgb8(image.rgba[p * 4 + c]);
+  rgba_to_srgb8(image.rgba.data(), pixels, 3, rgb.data());
   VideoFrame frame;
   PalettedImage paletted;
   if (container_ == "gif") {

@@ -153,7 +153,8 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   glm::vec3* const out_positions = s.out_positions;
   glm::vec3* const out_normals = s.out_normals;
   const float* const normals = s.normals;
-  Float4 unnormalized[kNormalBlock] = {};  // past a short last block: stale, normalized unused
+  // Past a short last block the entries are stale: normalized with the rest, never stored.
+  Float4 unnormalized[kNormalBlock] = {};
   float inverse[kNormalBlock];
   for (std::size_t block = 0; block < s.count; block += kNormalBlock) {
     const std::size_t block_end = std::min(s.count, block + kNormalBlock);

@@ -71,7 +71,8 @@ TEST(ImageIo, SamePixelsGiveSameBytes) {
 
 // write_image copies a pixel's bytes from its left neighbour when their floats are equal: runs of
 // repeats broken by pixels that differ in one channel only, or only in alpha, must each come out
-// as their own sRGB codes with straight alpha (PNG and TIFF, both lossless).
+// as their own sRGB codes with straight alpha (PNG and TIFF, both lossless), or composited over
+// black with 3 channels.
 TEST(ImageIo, EveryPixelIsEncodedOnItsOwnBetweenRepeats) {
   Image image;
   image.width = 29;
@@ -96,6 +97,9 @@ TEST(ImageIo, EveryPixelIsEncodedOnItsOwnBetweenRepeats) {
   const test::ReadImage png = test::read_image(dir / "a.png", true);
   const test::ReadImage tif = test::read_image(dir / "a.tif", true);
   ASSERT_EQ(png.channels, 4);
+  ASSERT_EQ(tif.channels, 4);
+  std::vector<std::uint8_t> rgb(pixels * 3);  // as JPEG and video frames take them
+  rgba_to_srgb8(image.rgba.data(), pixels, 3, rgb.data());
   size_t wrong = 0;
   for (size_t p = 0; p < pixels; ++p) {
     const int x = static_cast<int>(p % image.width), y = static_cast<int>(p / image.width);
@@ -107,6 +111,7 @@ TEST(ImageIo, EveryPixelIsEncodedOnItsOwnBetweenRepeats) {
                                                           : linear_to_srgb8(linear);
       wrong += std::lround(png.at(x, y, c) * 255) != expected;
       wrong += std::lround(tif.at(x, y, c) * 255) != expected;
+      if (c < 3) wrong += rgb[p * 3 + c] != linear_to_srgb8(linear);  // over black: as stored
     }
   }
   EXPECT_EQ(wrong, 0u);
