@@ -503,9 +503,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
                       {"renderer", report.gl.renderer},
                       {"version", report.gl.version}};
     if (passes.any()) {
-      nlohmann::json info = {
-          {"names", pass_names(passes)},
-          {"sampling", renderer.samples() > 1 ? "first sample" : "pixel centre"}};
+      nlohmann::json info = {{"names", pass_names(passes)}, {"sampling", "pixel centre"}};
       if (passes.depth) info["depth"] = "camera-space z along the view axis, metres; 0: none";
       if (passes.normal) info["normal"] = "world-space unit normal towards the camera; 0: none";
       if (passes.joint) info["joint_palette"] = "joint_palette.json";

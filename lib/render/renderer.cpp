@@ -23,9 +23,8 @@ namespace {
 
 enum Attribute : GLuint { kPosition = 0, kNormal, kUv, kColor, kJointIds, kJointWeights };
 
-// Colour attachments of the draw: colour, eye distance, and with passes normal + depth, ids, uv.
-constexpr GLenum kPassAttachments[] = {GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3,
-                                       GL_COLOR_ATTACHMENT4};
+// The pass targets' formats (normal + depth, ids, uv), on colour attachments 2-4 of their
+// framebuffer after the colour (0) and the eye distance (1).
 constexpr GLenum kPassFormats[] = {GL_RGBA32F, GL_RG16UI, GL_RG32F};
 
 // `source` with `#define name` after its #version line.
@@ -35,17 +34,17 @@ std::string with_define(const std::string& source, const std::string& name) {
 }
 
 // Which pass targets the passes write: normal + depth, ids (joint, mesh), uv. Only those are
-// made, drawn to, resolved and read back: llvmpipe pays for each target per sample, so a render
+// made, drawn to and read back: llvmpipe pays for each target per sample, so a render
 // with one pass pays for one target, not three.
 std::array<bool, 3> pass_targets(const PassSet& passes) {
   return {passes.depth || passes.normal, passes.joint || passes.mesh, passes.uv};
 }
 
-// The draw's buffers: colour, the eye distance if asked for, then the pass targets in use.
-// GL_NONE drops a fragment output, and must stand for every attachment left out (GL 3.3 calls a
-// draw buffer naming a missing attachment incomplete).
-void set_draw_buffers(bool distance, const std::array<bool, 3>& targets = {}) {
-  std::vector<GLenum> buffers = {GL_COLOR_ATTACHMENT0,
+// The draw's buffers: colour if asked for, the eye distance if asked for, then the pass targets
+// in use. GL_NONE drops a fragment output, and must stand for every attachment left out (GL 3.3
+// calls a draw buffer naming a missing attachment incomplete).
+void set_draw_buffers(bool distance, const std::array<bool, 3>& targets = {}, bool color = true) {
+  std::vector<GLenum> buffers = {color ? GLenum{GL_COLOR_ATTACHMENT0} : GLenum{GL_NONE},
                                  distance ? GLenum{GL_COLOR_ATTACHMENT1} : GLenum{GL_NONE}};
   if (targets[0] || targets[1] || targets[2])
     for (GLenum i = 0; i < 3; ++i)
@@ -53,24 +52,9 @@ void set_draw_buffers(bool distance, const std::array<bool, 3>& targets = {}) {
   glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
 }
 
-// The resolved pass planes' buffers: the pass targets in use, from attachment 0.
-void set_resolve_draw_buffers(const std::array<bool, 3>& targets) {
-  std::vector<GLenum> buffers;
-  for (GLenum i = 0; i < 3; ++i) buffers.push_back(targets[i] ? GL_COLOR_ATTACHMENT0 + i : GL_NONE);
-  glDrawBuffers(static_cast<GLsizei>(buffers.size()), buffers.data());
-}
-
 void check_framebuffer(const char* what) {
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw GlContextError(fmt::format("this GL cannot make the {} framebuffer", what));
-}
-
-gl::Texture make_multisample_texture(int samples, GLenum format, int width, int height) {
-  gl::Texture texture = gl::make_texture();
-  glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, texture.id());
-  glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, samples, format, width, height, GL_TRUE);
-  glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, 0);
-  return texture;
 }
 
 gl::Renderbuffer make_renderbuffer(int samples, GLenum format, int width, int height) {
@@ -105,43 +89,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     : scene_(scene), settings_(settings), skinner_(scene, all_meshes(scene), settings.skinning) {
   const bool passes = settings.passes.any();
   pass_targets_ = pass_targets(settings.passes);
-  // The joint pass alone needs the geometry stage (render.geom): the others leave it out.
-  auto source = [&](const char* name) {
-    std::string text = shader_source(name);
-    if (settings.passes.joint) text = with_define(text, "SKINBAKE_JOINT_PASS");
-    return passes ? with_define(text, "SKINBAKE_PASSES") : text;
-  };
-  const gl::Shader vertex =
-      gl::compile_shader(GL_VERTEX_SHADER, source("render.vert"), "render.vert");
-  const gl::Shader fragment =
-      gl::compile_shader(GL_FRAGMENT_SHADER, source("render.frag"), "render.frag");
-  auto bind_attributes = [](GLuint program) {
-    glBindAttribLocation(program, kPosition, "a_world_position");
-    glBindAttribLocation(program, kNormal, "a_world_normal");
-    glBindAttribLocation(program, kUv, "a_uv");
-    glBindAttribLocation(program, kColor, "a_color");
-    glBindAttribLocation(program, kJointIds, "a_joint_ids");
-    glBindAttribLocation(program, kJointWeights, "a_joint_weights");
-  };
-  if (settings.passes.joint) {
-    const gl::Shader geometry =
-        gl::compile_shader(GL_GEOMETRY_SHADER, source("render.geom"), "render.geom");
-    program_ = gl::link_program({&vertex, &geometry, &fragment}, bind_attributes, "render");
-  } else {
-    program_ = gl::link_program({&vertex, &fragment}, bind_attributes, "render");
-  }
   if (passes) {
-    const gl::Shader resolve_vertex = gl::compile_shader(
-        GL_VERTEX_SHADER, shader_source("pass_resolve.vert"), "pass_resolve.vert");
-    std::string resolve_source = shader_source("pass_resolve.frag");
-    const char* target_defines[] = {"SKINBAKE_NORMAL_DEPTH", "SKINBAKE_IDS", "SKINBAKE_UV"};
-    for (size_t i = 0; i < 3; ++i)
-      if (pass_targets_[i]) resolve_source = with_define(resolve_source, target_defines[i]);
-    const gl::Shader resolve_fragment =
-        gl::compile_shader(GL_FRAGMENT_SHADER, resolve_source, "pass_resolve.frag");
-    pass_resolve_program_ =
-        gl::link_program({&resolve_vertex, &resolve_fragment}, {}, "pass resolve");
-    resolve_vao_ = gl::make_vertex_array();
     if (settings.passes.mesh && scene.meshes.size() >= 0xffff)
       throw InputError(fmt::format("{}: has {} meshes; the mesh pass numbers at most 65534",
                                    scene.source, scene.meshes.size()));
@@ -149,6 +97,43 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
       throw InputError(fmt::format("{}: has {} joints; the joint pass numbers at most 65534",
                                    scene.source, pass_joint_nodes(scene).size()));
   }
+  GLint max_samples = 1;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples_ = std::clamp(settings.msaa, 1, std::max(1, static_cast<int>(max_samples)));
+  views_ = std::max(1, settings.views);
+
+  // Without MSAA one draw writes the colour and the passes. With it the passes get a draw of
+  // their own, single-sampled, of the same skinned vertices: multisampled float targets cost
+  // llvmpipe per sample, and a resolve pass after, for values that must not be averaged anyway.
+  // The pass program is the one a render without MSAA draws with, so passes do not depend on
+  // --msaa (tested byte for byte).
+  auto make_program = [&](bool with_passes) {
+    // The joint pass alone needs the geometry stage (render.geom): the others leave it out.
+    const bool joint = with_passes && settings.passes.joint;
+    auto source = [&](const char* name) {
+      std::string text = shader_source(name);
+      if (joint) text = with_define(text, "SKINBAKE_JOINT_PASS");
+      return with_passes ? with_define(text, "SKINBAKE_PASSES") : text;
+    };
+    const gl::Shader vertex =
+        gl::compile_shader(GL_VERTEX_SHADER, source("render.vert"), "render.vert");
+    const gl::Shader fragment =
+        gl::compile_shader(GL_FRAGMENT_SHADER, source("render.frag"), "render.frag");
+    auto bind_attributes = [](GLuint program) {
+      glBindAttribLocation(program, kPosition, "a_world_position");
+      glBindAttribLocation(program, kNormal, "a_world_normal");
+      glBindAttribLocation(program, kUv, "a_uv");
+      glBindAttribLocation(program, kColor, "a_color");
+      glBindAttribLocation(program, kJointIds, "a_joint_ids");
+      glBindAttribLocation(program, kJointWeights, "a_joint_weights");
+    };
+    if (!joint) return gl::link_program({&vertex, &fragment}, bind_attributes, "render");
+    const gl::Shader geometry =
+        gl::compile_shader(GL_GEOMETRY_SHADER, source("render.geom"), "render.geom");
+    return gl::link_program({&vertex, &geometry, &fragment}, bind_attributes, "render");
+  };
+  program_ = make_program(passes && samples_ == 1);
+  if (passes && samples_ > 1) pass_program_ = make_program(true);
   vao_ = gl::make_vertex_array();
   const std::vector<std::vector<VertexJoints>> vertex_joints =
       settings.passes.joint ? pass_vertex_joints(scene) : std::vector<std::vector<VertexJoints>>{};
@@ -219,32 +204,25 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   }
   glBindVertexArray(0);
 
-  GLint max_samples = 1, max_integer_samples = 1;
-  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
-  if (passes) {  // the ids target is an integer one, whose limit may be lower
-    glGetIntegerv(GL_MAX_INTEGER_SAMPLES, &max_integer_samples);
-    max_samples = std::min(max_samples, max_integer_samples);
-  }
-  samples_ = std::clamp(settings.msaa, 1, std::max(1, static_cast<int>(max_samples)));
-  views_ = std::max(1, settings.views);
   const int w = settings.width, h = settings.height;
   resolve_color_ = make_renderbuffer(1, GL_RGBA16F, w, h);
   if (settings.distance) resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
   resolve_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
   resolve_fbo_ = make_framebuffer(resolve_color_.id(), resolve_distance_.id(), resolve_depth_.id());
   const std::array<bool, 3>& targets = pass_targets_;
-  gl::Renderbuffer* const planes[] = {&pass_normal_depth_, &pass_ids_, &pass_uv_};
-  // The resolved planes: the draw's own targets without MSAA, pass_resolve.frag's with it.
-  auto make_planes = [&](GLenum first_attachment) {
+  // The pass planes, on attachments 2-4 of the framebuffer they are drawn into: the resolve
+  // framebuffer's without MSAA, the pass framebuffer's with it.
+  auto attach_planes = [&] {
+    gl::Renderbuffer* const planes[] = {&pass_normal_depth_, &pass_ids_, &pass_uv_};
     for (size_t i = 0; i < 3; ++i) {
       if (!targets[i]) continue;
       *planes[i] = make_renderbuffer(1, kPassFormats[i], w, h);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, first_attachment + static_cast<GLenum>(i),
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2 + static_cast<GLenum>(i),
                                 GL_RENDERBUFFER, planes[i]->id());
     }
   };
-  if (passes && samples_ == 1) {  // drawn straight into the resolve framebuffer
-    make_planes(GL_COLOR_ATTACHMENT2);
+  if (passes && samples_ == 1) {  // drawn with the colour, into the resolve framebuffer
+    attach_planes();
     set_draw_buffers(settings.distance, targets);
     check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");
   }
@@ -253,24 +231,18 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     if (settings.distance) msaa_distance_ = make_renderbuffer(samples_, GL_R32F, w, h);
     msaa_depth_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, w, h);
     msaa_fbo_ = make_framebuffer(msaa_color_.id(), msaa_distance_.id(), msaa_depth_.id());
-    if (passes) {
-      gl::Texture* const samples[] = {&ms_normal_depth_, &ms_ids_, &ms_uv_};
-      for (size_t i = 0; i < 3; ++i) {
-        if (!targets[i]) continue;
-        *samples[i] = make_multisample_texture(samples_, kPassFormats[i], w, h);
-        glFramebufferTexture2D(GL_FRAMEBUFFER, kPassAttachments[i], GL_TEXTURE_2D_MULTISAMPLE,
-                               samples[i]->id(), 0);
-      }
-      set_draw_buffers(settings.distance, targets);
-      check_framebuffer("multisampled render pass");
-      GLuint id = 0;
-      glGenFramebuffers(1, &id);
-      pass_fbo_ = gl::Framebuffer(id);
-      glBindFramebuffer(GL_FRAMEBUFFER, id);
-      make_planes(GL_COLOR_ATTACHMENT0);  // sample 0 of each, drawn by pass_resolve.frag
-      set_resolve_draw_buffers(targets);
-      check_framebuffer("render pass resolve");
-    }
+  }
+  if (passes && samples_ > 1) {  // their own draw: the planes and a depth buffer, no colour
+    GLuint id = 0;
+    glGenFramebuffers(1, &id);
+    pass_fbo_ = gl::Framebuffer(id);
+    glBindFramebuffer(GL_FRAMEBUFFER, id);
+    attach_planes();
+    pass_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                              pass_depth_.id());
+    set_draw_buffers(false, targets, /*color=*/false);
+    check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   readbacks_.resize(static_cast<size_t>(kFramesInFlight) * views_);
@@ -320,45 +292,21 @@ void Renderer::submit(const Pose& pose, const std::vector<Camera>& cameras) {
   ++in_flight_;
 }
 
-void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot_index) {
-  const bool passes = settings_.passes.any();
-  const int w = settings_.width, h = settings_.height;
-  const double aspect = static_cast<double>(w) / h;
-  const glm::mat4 view = glm::mat4(camera.view());
-  const glm::mat4 view_projection = glm::mat4(camera.projection(aspect) * camera.view());
-
-  glBindFramebuffer(GL_FRAMEBUFFER, samples_ > 1 ? msaa_fbo_.id() : resolve_fbo_.id());
-  glViewport(0, 0, w, h);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);  // back faces are drawn, lit with the flipped normal
-  if (samples_ > 1) glEnable(GL_MULTISAMPLE);
-  // Images carry associated alpha (image/image.h), which MSAA resolve gives anyway.
-  const glm::vec4 bg(glm::vec3(settings_.background) * settings_.background.a,
-                     settings_.background.a);
-  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
-  const float zeros[4] = {0, 0, 0, 0};
-  if (settings_.distance) glClearBufferfv(GL_COLOR, 1, zeros);
-  const std::array<bool, 3>& targets = pass_targets_;
-  const GLuint no_ids[4] = {0, 0, 0, 0};
-  if (targets[0]) glClearBufferfv(GL_COLOR, 2, zeros);
-  if (targets[1]) glClearBufferuiv(GL_COLOR, 3, no_ids);
-  if (targets[2]) glClearBufferfv(GL_COLOR, 4, zeros);
-  glClear(GL_DEPTH_BUFFER_BIT);
-
-  glUseProgram(program_.id());
-  glUniformMatrix4fv(glGetUniformLocation(program_.id(), "u_view_projection"), 1, GL_FALSE,
+void Renderer::draw_meshes(const gl::Program& program, bool passes, const glm::mat4& view,
+                           const glm::mat4& view_projection, GLuint positions, GLuint normals) {
+  const GLuint id = program.id();
+  glUseProgram(id);
+  glUniformMatrix4fv(glGetUniformLocation(id, "u_view_projection"), 1, GL_FALSE,
                      glm::value_ptr(view_projection));
-  glUniformMatrix4fv(glGetUniformLocation(program_.id(), "u_view"), 1, GL_FALSE,
-                     glm::value_ptr(view));
-  glUniform1i(glGetUniformLocation(program_.id(), "u_shading"),
-              static_cast<int>(settings_.shading));
-  glUniform1i(glGetUniformLocation(program_.id(), "u_base_color_texture"), 0);
-  const GLint factor_location = glGetUniformLocation(program_.id(), "u_base_color_factor");
-  const GLint has_texture_location = glGetUniformLocation(program_.id(), "u_has_texture");
-  const GLint map_weight_location = glGetUniformLocation(program_.id(), "u_map_weight");
-  const GLint mesh_id_location = glGetUniformLocation(program_.id(), "u_mesh_id");
-  glUniform1i(glGetUniformLocation(program_.id(), "u_contours"), settings_.contours);
+  glUniformMatrix4fv(glGetUniformLocation(id, "u_view"), 1, GL_FALSE, glm::value_ptr(view));
+  glUniform1i(glGetUniformLocation(id, "u_shading"), static_cast<int>(settings_.shading));
+  glUniform1i(glGetUniformLocation(id, "u_base_color_texture"), 0);
+  const GLint factor_location = glGetUniformLocation(id, "u_base_color_factor");
+  const GLint has_texture_location = glGetUniformLocation(id, "u_has_texture");
+  const GLint map_weight_location = glGetUniformLocation(id, "u_map_weight");
+  const GLint mesh_id_location = glGetUniformLocation(id, "u_mesh_id");
+  glUniform1i(glGetUniformLocation(id, "u_contours"), settings_.contours);
+  const bool joint = passes && settings_.passes.joint;
   glBindVertexArray(vao_.id());
   for (size_t m = 0; m < draws_.size(); ++m) {
     const MeshDraw& draw = draws_[m];
@@ -386,7 +334,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
       glDisableVertexAttribArray(kColor);
       glVertexAttrib4f(kColor, 1.0f, 1.0f, 1.0f, 1.0f);
     }
-    if (settings_.passes.joint) {
+    if (joint) {
       if (draw.joint_ids.id()) {
         glBindBuffer(GL_ARRAY_BUFFER, draw.joint_ids.id());
         glVertexAttribIPointer(kJointIds, 4, GL_UNSIGNED_INT, 0, nullptr);
@@ -412,6 +360,38 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
                    nullptr);
   }
   glBindVertexArray(0);
+}
+
+void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot_index) {
+  const bool passes = settings_.passes.any();
+  const bool passes_with_colour = passes && samples_ == 1;  // else a draw of their own
+  const int w = settings_.width, h = settings_.height;
+  const double aspect = static_cast<double>(w) / h;
+  const glm::mat4 view = glm::mat4(camera.view());
+  const glm::mat4 view_projection = glm::mat4(camera.projection(aspect) * camera.view());
+  const std::array<bool, 3>& targets = pass_targets_;
+  const float zeros[4] = {0, 0, 0, 0};
+  auto clear_pass_targets = [&] {  // draw buffers 2-4, as set_draw_buffers numbers them
+    const GLuint no_ids[4] = {0, 0, 0, 0};
+    if (targets[0]) glClearBufferfv(GL_COLOR, 2, zeros);
+    if (targets[1]) glClearBufferuiv(GL_COLOR, 3, no_ids);
+    if (targets[2]) glClearBufferfv(GL_COLOR, 4, zeros);
+  };
+
+  glBindFramebuffer(GL_FRAMEBUFFER, samples_ > 1 ? msaa_fbo_.id() : resolve_fbo_.id());
+  glViewport(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);  // back faces are drawn, lit with the flipped normal
+  if (samples_ > 1) glEnable(GL_MULTISAMPLE);
+  // Images carry associated alpha (image/image.h), which MSAA resolve gives anyway.
+  const glm::vec4 bg(glm::vec3(settings_.background) * settings_.background.a,
+                     settings_.background.a);
+  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
+  if (settings_.distance) glClearBufferfv(GL_COLOR, 1, zeros);
+  if (passes_with_colour) clear_pass_targets();
+  glClear(GL_DEPTH_BUFFER_BIT);
+  draw_meshes(program_, passes_with_colour, view, view_projection, positions, normals);
 
   if (samples_ > 1) {  // resolve the colour and the distance
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
@@ -426,23 +406,12 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
       glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     set_draw_buffers(settings_.distance);
-    if (passes) {  // sample 0 of each pass, by pass_resolve.frag
-      glBindFramebuffer(GL_FRAMEBUFFER, pass_fbo_.id());
-      glDisable(GL_DEPTH_TEST);
-      glUseProgram(pass_resolve_program_.id());
-      const GLuint textures[] = {ms_normal_depth_.id(), ms_ids_.id(), ms_uv_.id()};
-      const char* names[] = {"u_normal_depth", "u_ids", "u_uv"};
-      for (int i = 0; i < 3; ++i) {
-        if (!targets[static_cast<size_t>(i)]) continue;
-        glActiveTexture(GL_TEXTURE1 + i);
-        glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, textures[i]);
-        glUniform1i(glGetUniformLocation(pass_resolve_program_.id(), names[i]), 1 + i);
-      }
-      glBindVertexArray(resolve_vao_.id());
-      glDrawArrays(GL_TRIANGLES, 0, 3);
-      glBindVertexArray(0);
-      glActiveTexture(GL_TEXTURE0);
-    }
+  }
+  if (passes && samples_ > 1) {  // the passes at pixel centres, as without MSAA
+    glBindFramebuffer(GL_FRAMEBUFFER, pass_fbo_.id());
+    clear_pass_targets();
+    glClear(GL_DEPTH_BUFFER_BIT);
+    draw_meshes(pass_program_, true, view, view_projection, positions, normals);
   }
 
   // Start the readback into this slot's pixel buffers; retrieve() waits for it, so the next
@@ -460,10 +429,10 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
     read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
   if (passes) {
     const GLuint fbo = samples_ > 1 ? pass_fbo_.id() : resolve_fbo_.id();
-    const GLenum first = samples_ > 1 ? GL_COLOR_ATTACHMENT0 : GL_COLOR_ATTACHMENT2;
-    if (targets[0]) read(fbo, first, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
-    if (targets[1]) read(fbo, first + 1, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
-    if (targets[2]) read(fbo, first + 2, slot.uv.id(), GL_RG, GL_FLOAT);
+    if (targets[0]) read(fbo, GL_COLOR_ATTACHMENT2, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
+    if (targets[1])
+      read(fbo, GL_COLOR_ATTACHMENT3, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
+    if (targets[2]) read(fbo, GL_COLOR_ATTACHMENT4, slot.uv.id(), GL_RG, GL_FLOAT);
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }

@@ -1,8 +1,8 @@
 // Offscreen rendering of a posed scene: skin on the GPU (GpuSkinner's transform feedback), draw
 // the skinned vertices straight from its buffers into a multisampled framebuffer, resolve, and
 // read back a linear float image, and with RenderSettings::passes the render passes of the same
-// draw (render/passes.h). One skinning serves every camera of a frame. Needs a current GL
-// context that outlives the renderer.
+// skinned vertices (render/passes.h). One skinning serves every camera of a frame. Needs a
+// current GL context that outlives the renderer.
 #pragma once
 
 #include <array>
@@ -37,8 +37,8 @@ struct RenderSettings {
   std::vector<bool> map_weight;
   // With map_weight: iso-lines every 1 / contours of the weight, 2-4 pixels wide (0: none).
   int contours = 0;
-  // Render passes drawn with the colour (multiple render targets). With MSAA they hold each
-  // pixel's first sample, never a mean of samples.
+  // Render passes (multiple render targets), exact at pixel centres and never averaged: drawn
+  // with the colour without MSAA, and by a single-sampled draw of their own with it.
   PassSet passes;
   int views = 1;  // the most cameras one submit() draws
   // Whether images carry Image::depth, the eye distance (EXR --depth and annotations read it).
@@ -89,23 +89,27 @@ class Renderer {
     std::uint32_t rigid_joint = 0;        // passes: the id of a rigid mesh's node
   };
   void draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot);
+  // Every mesh with `program` into the bound framebuffer; `passes`: the program writes the
+  // pass targets too (SKINBAKE_PASSES).
+  void draw_meshes(const gl::Program& program, bool passes, const glm::mat4& view,
+                   const glm::mat4& view_projection, GLuint positions, GLuint normals);
   const Scene& scene_;
   RenderSettings settings_;
   GpuSkinner skinner_;
   std::vector<MeshDraw> draws_;
   std::map<int, gl::Texture> textures_;  // by scene image index
-  gl::Program program_, pass_resolve_program_;
-  gl::VertexArray vao_, resolve_vao_;
+  // program_ draws the colour (and without MSAA the passes); pass_program_ the passes alone.
+  gl::Program program_, pass_program_;
+  gl::VertexArray vao_;
   gl::Framebuffer msaa_fbo_, resolve_fbo_;
   gl::Renderbuffer msaa_color_, msaa_distance_, msaa_depth_, resolve_color_, resolve_distance_,
       resolve_depth_;
-  // Passes: the draw's targets (multisampled textures with MSAA, read through
-  // pass_resolve_program_; else renderbuffers on resolve_fbo_) and the resolved planes.
-  // Which of the three targets below exist (normal + depth, ids, uv): those the passes need.
+  // Passes: which of the three targets exist (normal + depth, ids, uv): those the passes need.
+  // They are single-sampled, on resolve_fbo_ without MSAA and on pass_fbo_ (with its own depth
+  // buffer) with it.
   std::array<bool, 3> pass_targets_{};
-  gl::Texture ms_normal_depth_, ms_ids_, ms_uv_;
   gl::Framebuffer pass_fbo_;
-  gl::Renderbuffer pass_normal_depth_, pass_ids_, pass_uv_;
+  gl::Renderbuffer pass_normal_depth_, pass_ids_, pass_uv_, pass_depth_;
   int samples_ = 1, views_ = 1;
   struct Readback {
     gl::Buffer color, distance;        // pixel buffer objects

@@ -1,6 +1,7 @@
 // render --passes through the real binary: depth, normal and uv on a tilted plane against the
 // ray-plane intersection computed here; the joint pass on the four-triangle weights rig and on a
-// quad whose weights cross over its middle; ids that MSAA never averages.
+// quad whose weights cross over its middle; ids that MSAA never averages, and passes that do not
+// depend on --msaa.
 #include <cmath>
 #include <iostream>
 #include <set>
@@ -220,6 +221,39 @@ TEST(CliPasses, EachPassAloneEqualsItsFileFromTheFullSet) {
       EXPECT_GE(compared, 6) << passes;  // 3 frames, each with at least one pass file
     }
   }
+}
+
+TEST(CliPasses, PassesAreTheSameAtEveryMsaaSetting) {
+  // With MSAA the passes are a single-sampled draw of their own (renderer.cpp), with the program
+  // a render without MSAA draws: every pass file equals the --msaa 1 one byte for byte, while the
+  // colour frames differ (MSAA did apply). Passes taken from one of several samples, as before,
+  // differed in every file of this render.
+  test::TempDir dir;
+  const std::string tube = (test::source_dir() / "examples/tube/tube.gltf").string();
+  auto render = [&](const char* msaa) {
+    const fs::path out = dir / fmt::format("msaa{}", msaa);
+    const auto r =
+        run_skinbake({"render", tube, out.string(), "--size", "64x48", "--frames", "0-2", "--msaa",
+                      msaa, "--passes", "depth,normal,joint,mesh,uv", "--quiet"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  };
+  const fs::path single = render("1"), multi = render("4");
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(single)) {
+    const std::string name = entry.path().filename().string();
+    if (name == "manifest.json") continue;
+    const bool colour = name.find('.') == name.rfind('.') && name.rfind("frame_", 0) == 0;
+    if (colour) {
+      EXPECT_NE(test::read_file(entry.path()), test::read_file(multi / name)) << name;
+    } else {
+      EXPECT_EQ(test::read_file(entry.path()), test::read_file(multi / name)) << name;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 3 * 5 + 2);  // five passes a frame, and the two palettes
+  for (const fs::path& out : {single, multi})
+    EXPECT_EQ(read_json(out / "manifest.json")["passes"]["sampling"], "pixel centre") << out;
 }
 
 TEST(CliPasses, BadPassListsAreRefusedAndShardsMergeWithTheirPasses) {
