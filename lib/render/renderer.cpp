@@ -205,14 +205,19 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   glBindVertexArray(0);
 
   const int w = settings.width, h = settings.height;
+  // The eye distance and the passes are drawn at pixel centres, never averaged: without MSAA
+  // with the colour, into the resolve framebuffer; with it by a single-sampled draw of their own
+  // into the centre framebuffer (centre_draw_).
+  centre_draw_ = samples_ > 1 && (settings.distance || passes);
+  // The normal + depth target holds the distance as its fourth channel: no target of its own.
+  distance_target_ = settings.distance && !pass_targets_[0];
   resolve_color_ = make_renderbuffer(1, GL_RGBA16F, w, h);
-  if (settings.distance) resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
+  if (distance_target_) resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
   resolve_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
-  resolve_fbo_ = make_framebuffer(resolve_color_.id(), resolve_distance_.id(), resolve_depth_.id());
+  resolve_fbo_ = make_framebuffer(resolve_color_.id(), centre_draw_ ? 0 : resolve_distance_.id(),
+                                  resolve_depth_.id());
   const std::array<bool, 3>& targets = pass_targets_;
-  // The pass planes, on attachments 2-4 of the framebuffer they are drawn into: the resolve
-  // framebuffer's without MSAA, the pass framebuffer's with it.
-  auto attach_planes = [&] {
+  auto attach_planes = [&] {  // on attachments 2-4, after the colour (0) and the distance (1)
     gl::Renderbuffer* const planes[] = {&pass_normal_depth_, &pass_ids_, &pass_uv_};
     for (size_t i = 0; i < 3; ++i) {
       if (!targets[i]) continue;
@@ -221,28 +226,30 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
                                 GL_RENDERBUFFER, planes[i]->id());
     }
   };
-  if (passes && samples_ == 1) {  // drawn with the colour, into the resolve framebuffer
+  if (passes && samples_ == 1) {
     attach_planes();
-    set_draw_buffers(settings.distance, targets);
+    set_draw_buffers(distance_target_, targets);
     check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");
   }
   if (samples_ > 1) {
     msaa_color_ = make_renderbuffer(samples_, GL_RGBA16F, w, h);
-    if (settings.distance) msaa_distance_ = make_renderbuffer(samples_, GL_R32F, w, h);
     msaa_depth_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, w, h);
-    msaa_fbo_ = make_framebuffer(msaa_color_.id(), msaa_distance_.id(), msaa_depth_.id());
+    msaa_fbo_ = make_framebuffer(msaa_color_.id(), 0, msaa_depth_.id());
   }
-  if (passes && samples_ > 1) {  // their own draw: the planes and a depth buffer, no colour
+  if (centre_draw_) {  // the distance, the planes and a depth buffer; no colour
     GLuint id = 0;
     glGenFramebuffers(1, &id);
-    pass_fbo_ = gl::Framebuffer(id);
+    centre_fbo_ = gl::Framebuffer(id);
     glBindFramebuffer(GL_FRAMEBUFFER, id);
+    if (distance_target_)
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER,
+                                resolve_distance_.id());
     attach_planes();
-    pass_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
+    centre_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                              pass_depth_.id());
-    set_draw_buffers(false, targets, /*color=*/false);
-    check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");
+                              centre_depth_.id());
+    set_draw_buffers(distance_target_, targets, /*color=*/false);
+    check_framebuffer("eye distance and render pass (R32F + RGBA32F + RG16UI + RG32F)");
   }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   readbacks_.resize(static_cast<size_t>(kFramesInFlight) * views_);
@@ -254,7 +261,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   };
   for (Readback& slot : readbacks_) {
     pixel_buffer(slot.color, 16);
-    if (settings.distance) pixel_buffer(slot.distance, 4);
+    if (distance_target_) pixel_buffer(slot.distance, 4);
     if (targets[0]) pixel_buffer(slot.normal_depth, 16);
     if (targets[1]) pixel_buffer(slot.ids, 4);
     if (targets[2]) pixel_buffer(slot.uv, 8);
@@ -364,7 +371,7 @@ void Renderer::draw_meshes(const gl::Program& program, bool passes, const glm::m
 
 void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot_index) {
   const bool passes = settings_.passes.any();
-  const bool passes_with_colour = passes && samples_ == 1;  // else a draw of their own
+  const bool passes_with_colour = passes && !centre_draw_;
   const int w = settings_.width, h = settings_.height;
   const double aspect = static_cast<double>(w) / h;
   const glm::mat4 view = glm::mat4(camera.view());
@@ -388,30 +395,23 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   const glm::vec4 bg(glm::vec3(settings_.background) * settings_.background.a,
                      settings_.background.a);
   glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
-  if (settings_.distance) glClearBufferfv(GL_COLOR, 1, zeros);
+  if (distance_target_ && !centre_draw_) glClearBufferfv(GL_COLOR, 1, zeros);
   if (passes_with_colour) clear_pass_targets();
   glClear(GL_DEPTH_BUFFER_BIT);
   draw_meshes(program_, passes_with_colour, view, view_projection, positions, normals);
 
-  if (samples_ > 1) {  // resolve the colour and the distance
+  if (samples_ > 1) {  // resolve the colour
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_.id());
-    for (GLenum attachment : {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1}) {
-      if (attachment == GL_COLOR_ATTACHMENT1 && !settings_.distance) continue;
-      glReadBuffer(attachment);
-      const GLenum none = GL_NONE;
-      const GLenum draw_buffers[] = {attachment == GL_COLOR_ATTACHMENT0 ? attachment : none,
-                                     attachment == GL_COLOR_ATTACHMENT1 ? attachment : none};
-      glDrawBuffers(2, draw_buffers);
-      glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    }
-    set_draw_buffers(settings_.distance);
+    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
-  if (passes && samples_ > 1) {  // the passes at pixel centres, as without MSAA
-    glBindFramebuffer(GL_FRAMEBUFFER, pass_fbo_.id());
+  if (centre_draw_) {  // the distance and the passes at pixel centres, as without MSAA
+    glBindFramebuffer(GL_FRAMEBUFFER, centre_fbo_.id());
+    if (distance_target_) glClearBufferfv(GL_COLOR, 1, zeros);
     clear_pass_targets();
     glClear(GL_DEPTH_BUFFER_BIT);
-    draw_meshes(pass_program_, true, view, view_projection, positions, normals);
+    draw_meshes(passes ? pass_program_ : program_, passes, view, view_projection, positions,
+                normals);
   }
 
   // Start the readback into this slot's pixel buffers; retrieve() waits for it, so the next
@@ -425,10 +425,10 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
     glReadPixels(0, 0, w, h, format, type, nullptr);
   };
   read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT0, slot.color.id(), GL_RGBA, GL_FLOAT);
-  if (settings_.distance)
-    read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
+  const GLuint centre = centre_draw_ ? centre_fbo_.id() : resolve_fbo_.id();
+  if (distance_target_) read(centre, GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
   if (passes) {
-    const GLuint fbo = samples_ > 1 ? pass_fbo_.id() : resolve_fbo_.id();
+    const GLuint fbo = centre;
     if (targets[0]) read(fbo, GL_COLOR_ATTACHMENT2, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
     if (targets[1])
       read(fbo, GL_COLOR_ATTACHMENT3, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
@@ -479,7 +479,10 @@ std::vector<Image> Renderer::retrieve_views(std::vector<PassPlanes>* passes) {
     image.width = w;
     image.height = h;
     copy_channels(slot.color.id(), w, h, 4, 0, 4, image.rgba);
-    if (settings_.distance) copy_channels(slot.distance.id(), w, h, 1, 0, 1, image.depth);
+    if (distance_target_)
+      copy_channels(slot.distance.id(), w, h, 1, 0, 1, image.depth);
+    else if (settings_.distance)  // the same value as the depth pass (render.frag)
+      copy_channels(slot.normal_depth.id(), w, h, 4, 3, 1, image.depth);
     if (passes && settings_.passes.any()) {  // straight from the pixel buffers into the planes
       const PassSet& set = settings_.passes;
       PassPlanes& planes = passes->emplace_back();

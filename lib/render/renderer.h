@@ -41,8 +41,9 @@ struct RenderSettings {
   // with the colour without MSAA, and by a single-sampled draw of their own with it.
   PassSet passes;
   int views = 1;  // the most cameras one submit() draws
-  // Whether images carry Image::depth, the eye distance (EXR --depth and annotations read it).
-  // Without it the draw has one target less to store per sample, resolve and read back.
+  // Whether images carry Image::depth, the eye distance (EXR --depth and annotations read it),
+  // at pixel centres like the passes, never averaged across samples. Without it the draw has one
+  // target less to store and read back.
   bool distance = true;
 };
 
@@ -102,14 +103,15 @@ class Renderer {
   gl::Program program_, pass_program_;
   gl::VertexArray vao_;
   gl::Framebuffer msaa_fbo_, resolve_fbo_;
-  gl::Renderbuffer msaa_color_, msaa_distance_, msaa_depth_, resolve_color_, resolve_distance_,
-      resolve_depth_;
+  gl::Renderbuffer msaa_color_, msaa_depth_, resolve_color_, resolve_distance_, resolve_depth_;
   // Passes: which of the three targets exist (normal + depth, ids, uv): those the passes need.
-  // They are single-sampled, on resolve_fbo_ without MSAA and on pass_fbo_ (with its own depth
-  // buffer) with it.
+  // They and the eye distance are single-sampled: on resolve_fbo_ without MSAA, and with it on
+  // centre_fbo_ (with its own depth buffer), drawn after the colour (centre_draw_).
   std::array<bool, 3> pass_targets_{};
-  gl::Framebuffer pass_fbo_;
-  gl::Renderbuffer pass_normal_depth_, pass_ids_, pass_uv_, pass_depth_;
+  bool centre_draw_ = false;
+  bool distance_target_ = false;  // the eye distance has a target of its own (attachment 1)
+  gl::Framebuffer centre_fbo_;
+  gl::Renderbuffer pass_normal_depth_, pass_ids_, pass_uv_, centre_depth_;
   int samples_ = 1, views_ = 1;
   struct Readback {
     gl::Buffer color, distance;        // pixel buffer objects

@@ -14,6 +14,7 @@
 #include "anim/sampler.h"
 #include "gltf_builder.h"
 #include "import/load_scene.h"
+#include "support/image_read.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 #include "support/test_paths.h"
@@ -164,6 +165,45 @@ TEST(CliAnnotations, VisibilityIsOccludedBehindTheMeshAndZeroOffScreen) {
   sel = run_skinbake(
       {"render", quad, (dir / "h").string(), "--coco", (dir / "d.json").string(), "--resume"});
   EXPECT_EQ(sel.exit_code, 2);
+}
+
+TEST(CliAnnotations, LabelsAndDepthAreTheSameAtEveryMsaaSetting) {
+  // The eye distance that visibility, the silhouette box and EXR's Z come from is drawn at pixel
+  // centres, never averaged across MSAA samples (renderer.cpp): a silhouette pixel's mean of
+  // surface and background is no depth, and made joints there occluded. Every label file and
+  // every Z value at --msaa 4 equals --msaa 1's, while the colour differs. The previous build's
+  // labels differed in all 21 files here (the silhouette area by up to a fifth).
+  test::TempDir dir;
+  auto render = [&](const char* msaa) {
+    const fs::path out = dir / fmt::format("msaa{}", msaa);
+    const auto r =
+        run_skinbake({"render", kTube, out.string(), "--size", "160x120", "--frames", "0-20",
+                      "--msaa", msaa, "--annotations", "--format", "exr", "--depth", "--quiet"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return out;
+  };
+  const fs::path single = render("1"), multi = render("4");
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(single / "annotations")) {
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(test::read_file(entry.path()), test::read_file(multi / "annotations" / name)) << name;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 21);
+  for (const char* frame : {"frame_0000.exr", "frame_0010.exr", "frame_0020.exr"}) {
+    const test::ReadImage a = test::read_image(single / frame), b = test::read_image(multi / frame);
+    ASSERT_EQ(a.channels, 5);
+    ASSERT_EQ(b.channels, 5);
+    size_t colour_differs = 0, surface = 0;
+    for (int y = 0; y < a.height; ++y)
+      for (int x = 0; x < a.width; ++x) {
+        ASSERT_EQ(a.at(x, y, 4), b.at(x, y, 4)) << frame << " Z at " << x << "," << y;
+        surface += a.at(x, y, 4) > 0.0f;
+        colour_differs += a.at(x, y, 0) != b.at(x, y, 0);
+      }
+    EXPECT_GT(surface, 500u) << frame;
+    EXPECT_GT(colour_differs, 20u) << frame;  // the silhouette's antialiased edge
+  }
 }
 
 // The camera centre of an annotation file: C = -R^T t (OpenCV's R|t).
