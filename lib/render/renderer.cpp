@@ -102,11 +102,11 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   samples_ = std::clamp(settings.msaa, 1, std::max(1, static_cast<int>(max_samples)));
   views_ = std::max(1, settings.views);
 
-  // Without MSAA one draw writes the colour and the passes. With it the passes get a draw of
-  // their own, single-sampled, of the same skinned vertices: multisampled float targets cost
-  // llvmpipe per sample, and a resolve pass after, for values that must not be averaged anyway.
-  // The pass program is the one a render without MSAA draws with, so passes do not depend on
-  // --msaa (tested byte for byte).
+  // Without MSAA one draw writes the colour, the eye distance and the passes. With it the
+  // distance and the passes get a single-sampled draw of their own of the same skinned vertices
+  // (centre_draw_): multisampled float targets cost llvmpipe per sample, and a resolve after,
+  // for values that must not be averaged anyway. Its program is the one a render without MSAA
+  // draws with, so neither depends on --msaa (tested byte for byte).
   auto make_program = [&](bool with_passes) {
     // The joint pass alone needs the geometry stage (render.geom): the others leave it out.
     const bool joint = with_passes && settings.passes.joint;
@@ -428,11 +428,10 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   const GLuint centre = centre_draw_ ? centre_fbo_.id() : resolve_fbo_.id();
   if (distance_target_) read(centre, GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
   if (passes) {
-    const GLuint fbo = centre;
-    if (targets[0]) read(fbo, GL_COLOR_ATTACHMENT2, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
+    if (targets[0]) read(centre, GL_COLOR_ATTACHMENT2, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
     if (targets[1])
-      read(fbo, GL_COLOR_ATTACHMENT3, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
-    if (targets[2]) read(fbo, GL_COLOR_ATTACHMENT4, slot.uv.id(), GL_RG, GL_FLOAT);
+      read(centre, GL_COLOR_ATTACHMENT3, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
+    if (targets[2]) read(centre, GL_COLOR_ATTACHMENT4, slot.uv.id(), GL_RG, GL_FLOAT);
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }
