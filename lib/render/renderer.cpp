@@ -107,6 +107,9 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   // (centre_draw_): multisampled float targets cost llvmpipe per sample, and a resolve after,
   // for values that must not be averaged anyway. Its program is the one a render without MSAA
   // draws with, so neither depends on --msaa (tested byte for byte).
+  centre_draw_ = samples_ > 1 && (settings.distance || passes);
+  // The normal + depth target holds the distance as its fourth channel: no target of its own.
+  distance_target_ = settings.distance && !pass_targets_[0];
   auto make_program = [&](bool with_passes) {
     // The joint pass alone needs the geometry stage (render.geom): the others leave it out.
     const bool joint = with_passes && settings.passes.joint;
@@ -132,8 +135,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
         gl::compile_shader(GL_GEOMETRY_SHADER, source("render.geom"), "render.geom");
     return gl::link_program({&vertex, &geometry, &fragment}, bind_attributes, "render");
   };
-  program_ = make_program(passes && samples_ == 1);
-  if (passes && samples_ > 1) pass_program_ = make_program(true);
+  program_ = make_program(passes && !centre_draw_);
+  if (passes && centre_draw_) pass_program_ = make_program(true);
   vao_ = gl::make_vertex_array();
   const std::vector<std::vector<VertexJoints>> vertex_joints =
       settings.passes.joint ? pass_vertex_joints(scene) : std::vector<std::vector<VertexJoints>>{};
@@ -205,12 +208,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   glBindVertexArray(0);
 
   const int w = settings.width, h = settings.height;
-  // The eye distance and the passes are drawn at pixel centres, never averaged: without MSAA
-  // with the colour, into the resolve framebuffer; with it by a single-sampled draw of their own
-  // into the centre framebuffer (centre_draw_).
-  centre_draw_ = samples_ > 1 && (settings.distance || passes);
-  // The normal + depth target holds the distance as its fourth channel: no target of its own.
-  distance_target_ = settings.distance && !pass_targets_[0];
+  // The eye distance and the passes: on the resolve framebuffer with the colour, or on the
+  // centre framebuffer (centre_draw_).
   resolve_color_ = make_renderbuffer(1, GL_RGBA16F, w, h);
   if (distance_target_) resolve_distance_ = make_renderbuffer(1, GL_R32F, w, h);
   resolve_depth_ = make_renderbuffer(1, GL_DEPTH_COMPONENT24, w, h);
@@ -226,7 +225,7 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
                                 GL_RENDERBUFFER, planes[i]->id());
     }
   };
-  if (passes && samples_ == 1) {
+  if (passes && !centre_draw_) {
     attach_planes();
     set_draw_buffers(distance_target_, targets);
     check_framebuffer("render pass (RGBA32F + RG16UI + RG32F)");

@@ -164,13 +164,12 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       // m: the blended skin matrix's columns; nm: the blended normal matrix's.
       const float* first = s.palette + entries[0];
       // One influence: its normalized weight is exactly 1 (w / w), so the entry is the matrix.
-      const float w0 = K == 1 ? 1.0f : weights[0];
       Float8 m_lo = load8(first), m_hi = load8(first + 8);
-      if constexpr (K > 1) m_lo *= w0, m_hi *= w0;
+      if constexpr (K > 1) m_lo *= weights[0], m_hi *= weights[0];
       Float8 nm_lo{}, nm_hi{};
       if constexpr (kNormals == kOwnMatrix) {
         nm_lo = load8(first + 16), nm_hi = load8(first + 24);
-        if constexpr (K > 1) nm_lo *= w0, nm_hi *= w0;
+        if constexpr (K > 1) nm_lo *= weights[0], nm_hi *= weights[0];
       }
       for (int k = 1; k < K; ++k) {
         const float* entry = s.palette + entries[k];
