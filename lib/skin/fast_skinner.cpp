@@ -116,8 +116,11 @@ enum Normals { kNone, kOwnMatrix, kFromSkin };
 // Vertices per block: the normals of a block are transformed first and normalized after, in
 // loops of their own. Inline, each vertex's square root and division sat at the end of a chain
 // too long for the CPU to overlap the next vertex's blend with it; scalar, they cost more than
-// the blend (perf annotate): the block's inverse lengths are eight-wide (inverse_lengths).
-constexpr std::size_t kNormalBlock = 16;
+// the blend (perf annotate): the block's inverse lengths are eight-wide (inverse_lengths). 64,
+// not 16: a block's normalization is one dependency chain of about 40 cycles per eight normals,
+// and with eight of them in flight instead of two the CPU overlaps them (skinner_bench, one
+// thread, every case with normals 11-15 % faster than at 16; 32 and 128 in between).
+constexpr std::size_t kNormalBlock = 64;
 
 // Pairwise sums within each half: (a0+a1, a2+a3, b0+b1, b2+b3 | a4+a5, a6+a7, b4+b5, b6+b7),
 // AVX's vhaddps.
@@ -130,8 +133,10 @@ inline __attribute__((always_inline)) Float8 pair_sums(const Float8& a, const Fl
 // by two rounds of pair sums over four registers of two vectors each, then one square root and
 // one division for all eight (GCC turns per-lane square roots into vsqrtps with -fno-math-errno;
 // a plain loop over the block stayed scalar).
-inline __attribute__((always_inline)) void inverse_lengths(const Float4* v, float* inverse) {
-  for (std::size_t b = 0; b < kNormalBlock; b += 8) {
+// `count` is rounded up to eight; the vectors past it are read, never used.
+inline __attribute__((always_inline)) void inverse_lengths(const Float4* v, std::size_t count,
+                                                           float* inverse) {
+  for (std::size_t b = 0; b < count; b += 8) {
     const float* f = reinterpret_cast<const float*>(v + b);
     Float8 p[4];
     for (int k = 0; k < 4; ++k) p[k] = load8(f + 8 * k), p[k] *= p[k];
@@ -156,8 +161,10 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   // Past a short last block the entries are stale: normalized with the rest, never stored.
   Float4 unnormalized[kNormalBlock] = {};
   float inverse[kNormalBlock];
-  for (std::size_t block = 0; block < s.count; block += kNormalBlock) {
-    const std::size_t block_end = std::min(s.count, block + kNormalBlock);
+  // Positions only: the whole span is one block.
+  const std::size_t block_size = kNormals == kNone ? s.count : kNormalBlock;
+  for (std::size_t block = 0; block < s.count; block += block_size) {
+    const std::size_t block_end = std::min(s.count, block + block_size);
     for (std::size_t i = block; i < block_end; ++i) {
       const std::uint32_t* entries = s.entries + K * i;
       const float* weights = s.weights + K * i;
@@ -184,7 +191,6 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i), 1.0f);
       out_positions[order[i]] = glm::vec3(p[0], p[1], p[2]);
       if constexpr (kNormals != kNone) {
-        if (!normals) continue;
         const Float4 n = kNormals == kOwnMatrix
                              ? transform(nm_lo, nm_hi, load8(normals + 3 * i), 0.0f)
                              : transform(m_lo, m_hi, load8(normals + 3 * i), 0.0f);
@@ -192,11 +198,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       }
     }
     if constexpr (kNormals != kNone) {
-      if (!normals) {  // the mesh has none: zero, as FrameVertices says
-        for (std::size_t i = block; i < block_end; ++i) out_normals[order[i]] = glm::vec3(0.0f);
-        continue;
-      }
-      inverse_lengths(unnormalized, inverse);
+      inverse_lengths(unnormalized, block_end - block, inverse);
       for (std::size_t i = block; i < block_end; ++i) {
         const Float4 n = unnormalized[i - block] * inverse[i - block];
         out_normals[order[i]] = glm::vec3(n[0], n[1], n[2]);
@@ -232,9 +234,11 @@ inline __attribute__((always_inline)) void skin_group(int influences, const Span
 __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void skin_kernel(
     int influences, bool normals, const Span& s) {
   // One influence: the normal matrix costs one more load, not a blend.
-  if (!normals)
+  if (!normals || !s.normals) {
     skin_group<kNone>(influences, s);
-  else if (s.normals_from_skin && influences > 1)
+    if (normals)  // the mesh has none: zero, as FrameVertices says
+      for (std::size_t i = 0; i < s.count; ++i) s.out_normals[s.order[i]] = glm::vec3(0.0f);
+  } else if (s.normals_from_skin && influences > 1)
     skin_group<kFromSkin>(influences, s);
   else
     skin_group<kOwnMatrix>(influences, s);
