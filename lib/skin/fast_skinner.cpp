@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
+#include <fmt/format.h>
 #include <immintrin.h>
 
 #include "anim/pose.h"
+#include "core/error.h"
 #include "skin/morph.h"
 #include "skin/skin_weights.h"
 
@@ -55,7 +58,7 @@ bool similarities_of_one_scale(const std::vector<glm::dmat4>& skin) {
   return true;
 }
 
-// What one chunk of one group needs. Vertices are in prepared order; `order` maps them back.
+// What one chunk of one group needs. Vertices are in prepared order; `outputs` maps them back.
 struct Span {
   const float* palette;
   // `influences` per vertex: each joint's palette entry as a float offset (kEntry * joint), so
@@ -68,10 +71,13 @@ struct Span {
   // The palette's joints are similarities of one scale, so that each normal matrix is the skin
   // matrix over that scale squared: normals then come from the blended skin matrix.
   bool normals_from_skin;
-  const std::uint32_t* order;
+  // Per vertex, where its output position (and normal) is, as a byte offset into out_positions
+  // (out_normals): 12 times its mesh vertex index, stored there without scaling an index (with
+  // the loop unrolled twice, 4-8 % more vertices a second at 4 influences; skinner_bench).
+  const std::uint32_t* outputs;
   std::size_t count;
-  glm::vec3* out_positions;  // indexed by order[]
-  glm::vec3* out_normals;    // indexed by order[], or null
+  glm::vec3* out_positions;  // at outputs[]
+  glm::vec3* out_normals;    // at outputs[], or null
 };
 
 // Eight floats as one value: GCC's vector extension, one ymm register under AVX2 and AVX-512
@@ -150,11 +156,16 @@ inline __attribute__((always_inline)) void inverse_lengths(const Float4* v, std:
   }
 }
 
+// The output vector at byte offset `offset` (Span::outputs).
+inline __attribute__((always_inline)) glm::vec3& at(glm::vec3* base, std::uint32_t offset) {
+  return *reinterpret_cast<glm::vec3*>(reinterpret_cast<char*>(base) + offset);
+}
+
 template <int K, Normals kNormals>
 inline __attribute__((always_inline)) void skin_span(const Span& s) {
   // Locals, not s's members, in the loops: the output stores could alias s as far as the
   // compiler knows, and it reloaded every pointer after each of them.
-  const std::uint32_t* const order = s.order;
+  const std::uint32_t* const outputs = s.outputs;
   glm::vec3* const out_positions = s.out_positions;
   glm::vec3* const out_normals = s.out_normals;
   const float* const normals = s.normals;
@@ -165,6 +176,8 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   const std::size_t block_size = kNormals == kNone ? s.count : kNormalBlock;
   for (std::size_t block = 0; block < s.count; block += block_size) {
     const std::size_t block_end = std::min(s.count, block + block_size);
+    // Two vertices an iteration: half the loop's increments and compare per vertex (Span::outputs).
+#pragma GCC unroll 2
     for (std::size_t i = block; i < block_end; ++i) {
       const std::uint32_t* entries = s.entries + K * i;
       const float* weights = s.weights + K * i;
@@ -189,7 +202,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       }
       // (x, y, z) read as eight floats (the arrays end in kPadding floats).
       const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i), 1.0f);
-      out_positions[order[i]] = glm::vec3(p[0], p[1], p[2]);
+      at(out_positions, outputs[i]) = glm::vec3(p[0], p[1], p[2]);
       if constexpr (kNormals != kNone) {
         const Float4 n = kNormals == kOwnMatrix
                              ? transform(nm_lo, nm_hi, load8(normals + 3 * i), 0.0f)
@@ -201,7 +214,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
       inverse_lengths(unnormalized, block_end - block, inverse);
       for (std::size_t i = block; i < block_end; ++i) {
         const Float4 n = unnormalized[i - block] * inverse[i - block];
-        out_normals[order[i]] = glm::vec3(n[0], n[1], n[2]);
+        at(out_normals, outputs[i]) = glm::vec3(n[0], n[1], n[2]);
       }
     }
   }
@@ -237,7 +250,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
   if (!normals || !s.normals) {
     skin_group<kNone>(influences, s);
     if (normals)  // the mesh has none: zero, as FrameVertices says
-      for (std::size_t i = 0; i < s.count; ++i) s.out_normals[s.order[i]] = glm::vec3(0.0f);
+      for (std::size_t i = 0; i < s.count; ++i) at(s.out_normals, s.outputs[i]) = glm::vec3(0.0f);
   } else if (s.normals_from_skin && influences > 1)
     skin_group<kFromSkin>(influences, s);
   else
@@ -250,9 +263,9 @@ struct FastSkinner::Prepared {
   int mesh = -1;
   std::size_t first = 0;  // first output vertex
   std::size_t count = 0;
-  std::vector<std::uint32_t> order;  // prepared vertex -> mesh vertex
-  std::vector<float> positions;      // 3 per prepared vertex, then kPadding floats
-  std::vector<float> normals;        // the same, or empty
+  std::vector<std::uint32_t> outputs;  // Span::outputs, per prepared vertex
+  std::vector<float> positions;        // 3 per prepared vertex, then kPadding floats
+  std::vector<float> normals;          // the same, or empty
   struct Group {
     int influences;
     std::size_t begin, end;              // prepared vertices
@@ -276,7 +289,15 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
     p.mesh = index;
     p.first = vertices_;
     p.count = mesh.positions.size();
+    // Span::outputs are 32-bit byte offsets.
+    if (p.count > std::numeric_limits<std::uint32_t>::max() / sizeof(glm::vec3))
+      throw InputError(
+          fmt::format("{}: mesh {} has {} vertices; the fast CPU skinner takes at "
+                      "most {} a mesh",
+                      scene.source, index, p.count,
+                      std::numeric_limits<std::uint32_t>::max() / sizeof(glm::vec3)));
     vertices_ += p.count;
+    std::vector<std::uint32_t> order;  // prepared vertex -> mesh vertex
     // Influences with a weight, per vertex; a vertex with none is bound to the identity entry
     // (it keeps its morphed position), a rigid mesh's to its node's matrix (entry 0).
     std::vector<std::vector<std::pair<std::uint16_t, float>>> influences(p.count);
@@ -296,24 +317,26 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
     }
     // Group by influence count, keeping mesh order inside a group (memory locality).
     for (int k = 1; k <= kMaxInfluences; ++k) {
-      Prepared::Group group{k, p.order.size(), 0, {}, {}};
+      Prepared::Group group{k, order.size(), 0, {}, {}};
       for (std::size_t v = 0; v < p.count; ++v) {
         if (static_cast<int>(influences[v].size()) != k) continue;
-        p.order.push_back(static_cast<std::uint32_t>(v));
+        order.push_back(static_cast<std::uint32_t>(v));
         for (const auto& [joint, weight] : influences[v]) {
           group.entries.push_back(static_cast<std::uint32_t>(kEntry) * joint);
           group.weights.push_back(weight);
         }
       }
-      group.end = p.order.size();
+      group.end = order.size();
       if (group.end > group.begin) p.groups.push_back(std::move(group));
     }
     auto gather = [&](const std::vector<glm::vec3>& source, std::vector<float>& to) {
       if (source.empty()) return;
       to.reserve(3 * p.count + kPadding);
-      for (std::uint32_t v : p.order) to.insert(to.end(), {source[v].x, source[v].y, source[v].z});
+      for (std::uint32_t v : order) to.insert(to.end(), {source[v].x, source[v].y, source[v].z});
       to.resize(to.size() + kPadding, 0.0f);  // the kernel reads each vertex as eight floats
     };
+    for (std::uint32_t v : order)
+      p.outputs.push_back(static_cast<std::uint32_t>(sizeof(glm::vec3)) * v);
     gather(mesh.positions, p.positions);
     gather(mesh.normals, p.normals);
     for (const MorphTarget& target : mesh.targets) {
@@ -424,7 +447,7 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input,
                     positions + 3 * (begin - chunk.begin),
                     normals ? normals + 3 * (begin - chunk.begin) : nullptr,
                     input.normals_from_skin[palette_slot(chunk.mesh)] != 0,
-                    p.order.data() + begin,
+                    p.outputs.data() + begin,
                     end - begin,
                     frame.positions.data() + p.first,
                     normals_ ? frame.normals.data() + p.first : nullptr};
