@@ -73,7 +73,8 @@ struct Span {
   bool normals_from_skin;
   // Per vertex, where its output position (and normal) is, as a byte offset into out_positions
   // (out_normals): 12 times its mesh vertex index, stored there without scaling an index (with
-  // the loop unrolled twice, 4-8 % more vertices a second at 4 influences; skinner_bench).
+  // the loop unrolled twice, 13 % more vertices a second at 4 influences on one thread, 17 % with
+  // normals at 8; neither change alone measured beyond the noise: skinner_bench).
   const std::uint32_t* outputs;
   std::size_t count;
   glm::vec3* out_positions;  // at outputs[]
