@@ -291,12 +291,12 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
     p.first = vertices_;
     p.count = mesh.positions.size();
     // Span::outputs are 32-bit byte offsets.
-    if (p.count > std::numeric_limits<std::uint32_t>::max() / sizeof(glm::vec3))
+    constexpr std::size_t kMaxVertices =
+        std::numeric_limits<std::uint32_t>::max() / sizeof(glm::vec3);
+    if (p.count > kMaxVertices)
       throw InputError(
-          fmt::format("{}: mesh {} has {} vertices; the fast CPU skinner takes at "
-                      "most {} a mesh",
-                      scene.source, index, p.count,
-                      std::numeric_limits<std::uint32_t>::max() / sizeof(glm::vec3)));
+          fmt::format("{}: mesh {} has {} vertices; the fast CPU skinner takes at most {} a mesh",
+                      scene.source, index, p.count, kMaxVertices));
     vertices_ += p.count;
     std::vector<std::uint32_t> order;  // prepared vertex -> mesh vertex
     // Influences with a weight, per vertex; a vertex with none is bound to the identity entry

@@ -72,14 +72,19 @@ TEST(FastSkinner, MorphSkinAndRigidMeshesMatchTheReference) {
   }
 }
 
+// The two-joint morph_skin rig (support/morph_assets.h), loaded.
+Scene morph_skin_scene() {
+  test::TempDir dir;
+  test::write_morph_skin(dir / "morph_skin.gltf");
+  Diagnostics diagnostics;
+  return load_scene((dir / "morph_skin.gltf").string(), diagnostics);
+}
+
 // Normals come from the blended skin matrix only when every joint is a similarity of one shared
 // scale; a joint scaled on its own, uniformly or not, must take the normal matrices. Vertex 2 of
 // the rig is half on each joint, so a wrong choice turns its normal.
 TEST(FastSkinner, NormalsUnderScaledJointsMatchTheReference) {
-  test::TempDir dir;
-  test::write_morph_skin(dir / "morph_skin.gltf");
-  Diagnostics diagnostics;
-  Scene scene = load_scene((dir / "morph_skin.gltf").string(), diagnostics);
+  Scene scene = morph_skin_scene();
   ASSERT_EQ(scene.meshes.size(), 1u);
   const glm::vec3 slanted = glm::normalize(glm::vec3(1, 2, 3));
   scene.meshes[0].normals.assign(scene.meshes[0].positions.size(), slanted);
@@ -107,6 +112,26 @@ TEST(FastSkinner, NormalsUnderScaledJointsMatchTheReference) {
     EXPECT_LE(a.position, 1e-6);
     EXPECT_LE(a.normal, 1e-5);
   }
+}
+
+// Normals asked for, a mesh that has none: its positions are skinned as usual and its normals are
+// zero, as FrameVertices says (the kernel takes its positions-only path for such a mesh).
+TEST(FastSkinner, AMeshWithoutNormalsGetsZeroNormals) {
+  Scene scene = morph_skin_scene();
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  scene.meshes[0].normals.clear();
+  for (MorphTarget& target : scene.meshes[0].targets) target.normal_deltas.clear();
+  ThreadPool pool(2);
+  FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool);
+  const std::vector<Pose> poses{sample_clip(scene, scene.clips[0], 0.5)};
+  // Reused output keeps its old values where nothing writes: the skinner must write the zeros.
+  std::vector<FrameVertices> out(1);
+  out[0].normals.assign(scene.meshes[0].positions.size(), glm::vec3(7.0f));
+  skinner.start(poses, out);
+  skinner.wait();
+  ASSERT_EQ(out[0].normals.size(), scene.meshes[0].positions.size());
+  for (const glm::vec3& n : out[0].normals) EXPECT_EQ(n, glm::vec3(0.0f));
+  EXPECT_LE(compare(scene, poses[0], out[0]).position, 1e-6);
 }
 
 TEST(FastSkinner, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
