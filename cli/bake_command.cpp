@@ -92,6 +92,8 @@ RunFunction add_bake_command(CLI::App& app) {
     if (options->verbose) {
       std::cerr << fmt::format("skinbake: skinner {} ({})\n", skinner_name(report.skinner),
                                report.skinner_reason);
+      if (!report.cpu_kernel.empty())
+        std::cerr << fmt::format("skinbake: fast CPU skinner kernel {}\n", report.cpu_kernel);
       if (report.gl)
         std::cerr << fmt::format("skinbake: GL {} (device {}): {} | {}\n", report.gl->backend,
                                  report.gl->device, report.gl->renderer, report.gl->version);

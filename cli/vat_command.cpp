@@ -85,9 +85,11 @@ RunFunction add_vat_command(CLI::App& app) {
     const VatReport report = bake_vat(scene, options);
     const VatTexture& t = report.texture;
     if (o->verbose)
-      std::cerr << fmt::format("skinbake: skinner {} ({}); {} layout, {} columns x {} blocks\n",
-                               skinner_name(report.bake.skinner), report.bake.skinner_reason,
-                               vat_layout_name(t.layout), t.columns, t.blocks);
+      std::cerr << fmt::format(
+          "skinbake: skinner {} ({}{}); {} layout, {} columns x {} blocks\n",
+          skinner_name(report.bake.skinner), report.bake.skinner_reason,
+          report.bake.cpu_kernel.empty() ? "" : "; kernel " + report.bake.cpu_kernel,
+          vat_layout_name(t.layout), t.columns, t.blocks);
     if (!o->quiet)
       std::cout << fmt::format("{}: {} vertices x {} frames in a {}x{} texture\n", o->output,
                                t.vertices, t.frames, t.width, t.height);

@@ -197,6 +197,7 @@ BakeReport skin_frames(const Scene& scene, const BakeOptions& options,
     std::vector<Pose> poses[2];
     std::vector<FrameVertices> frames[2];
     FastSkinner fast(scene, meshes, options.normals, pool);
+    report.cpu_kernel = cpu_kernel_name(fast.kernel());
     const int batch = 4 * pool.threads();
     int next = range.first;
     auto submit = [&](int slot) {

@@ -51,7 +51,10 @@ struct BakeReport {
   size_t vertices = 0;
   SkinnerKind skinner = SkinnerKind::kGpu;  // the one that ran (never kAuto)
   std::string skinner_reason;               // why it did, for --verbose and the manifest
-  std::optional<GlContextInfo> gl;          // set for the GPU skinner
+  // The fast CPU skinner's kernel build (cpu_kernel_name()), when it ran: --verbose only, so
+  // that shards baked on different CPUs still merge.
+  std::string cpu_kernel;
+  std::optional<GlContextInfo> gl;  // set for the GPU skinner
   double skinning_seconds = 0, readback_seconds = 0, writing_seconds = 0;
   nlohmann::json manifest;   // what was written to "<output>.json"
   FrameSelection selection;  // the clip and the whole selection (before the shard)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <immintrin.h>
@@ -243,19 +244,44 @@ inline __attribute__((always_inline)) void skin_group(int influences, const Span
   }
 }
 
-// The one entry point per span: compiled for AVX-512, AVX2 + FMA and baseline x86-64, chosen
-// once at load time (GCC function multiversioning); called per span, never per vertex.
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void skin_kernel(
-    int influences, bool normals, const Span& s) {
-  // One influence: the normal matrix costs one more load, not a blend.
+// Picks the normals mode and the influence count's loop for one span.
+inline __attribute__((always_inline)) void skin_any(int influences, bool normals, const Span& s) {
   if (!normals || !s.normals) {
     skin_group<kNone>(influences, s);
     if (normals)  // the mesh has none: zero, as FrameVertices says
       for (std::size_t i = 0; i < s.count; ++i) at(s.out_normals, s.outputs[i]) = glm::vec3(0.0f);
   } else if (s.normals_from_skin && influences > 1)
     skin_group<kFromSkin>(influences, s);
-  else
+  else  // one influence: the normal matrix costs one more load, not a blend
     skin_group<kOwnMatrix>(influences, s);
+}
+
+// The entry points per span, one per CpuKernel: the same code compiled for AVX-512, AVX2 + FMA
+// and baseline x86-64. Called per span, never per vertex. Picked by the caller rather than by
+// GCC's target_clones, so that a test can run each build the CPU supports against the reference
+// (a CPU runs only its best one otherwise, and the AVX2 hosts before 2026-12-21 never ran the
+// AVX-512 build).
+__attribute__((target("arch=x86-64-v4"))) void skin_kernel_avx512(int influences, bool normals,
+                                                                  const Span& s) {
+  skin_any(influences, normals, s);
+}
+__attribute__((target("arch=x86-64-v3"))) void skin_kernel_avx2(int influences, bool normals,
+                                                                const Span& s) {
+  skin_any(influences, normals, s);
+}
+void skin_kernel_baseline(int influences, bool normals, const Span& s) {
+  skin_any(influences, normals, s);
+}
+
+void skin_kernel(CpuKernel kernel, int influences, bool normals, const Span& s) {
+  switch (kernel) {
+    case CpuKernel::kAvx512:
+      return skin_kernel_avx512(influences, normals, s);
+    case CpuKernel::kAvx2:
+      return skin_kernel_avx2(influences, normals, s);
+    case CpuKernel::kBaseline:
+      return skin_kernel_baseline(influences, normals, s);
+  }
 }
 
 }  // namespace
@@ -281,9 +307,35 @@ struct FastSkinner::Prepared {
   std::vector<Target> targets;
 };
 
+std::vector<CpuKernel> supported_cpu_kernels() {
+  std::vector<CpuKernel> kernels;
+  // The levels as GCC's own function multiversioning tests them (cpuid and the OS's saved state).
+  if (__builtin_cpu_supports("x86-64-v4")) kernels.push_back(CpuKernel::kAvx512);
+  if (__builtin_cpu_supports("x86-64-v3")) kernels.push_back(CpuKernel::kAvx2);
+  kernels.push_back(CpuKernel::kBaseline);
+  return kernels;
+}
+
+const char* cpu_kernel_name(CpuKernel kernel) {
+  switch (kernel) {
+    case CpuKernel::kAvx512:
+      return "x86-64-v4 (AVX-512)";
+    case CpuKernel::kAvx2:
+      return "x86-64-v3 (AVX2)";
+    case CpuKernel::kBaseline:
+      return "x86-64 (baseline)";
+  }
+  return "?";
+}
+
 FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, bool normals,
-                         ThreadPool& pool)
-    : scene_(scene), pool_(pool), normals_(normals) {
+                         ThreadPool& pool, CpuKernel kernel)
+    : scene_(scene), pool_(pool), normals_(normals), kernel_(kernel) {
+  // A build the CPU lacks would die of an illegal instruction on the first span.
+  const std::vector<CpuKernel> supported = supported_cpu_kernels();
+  if (std::find(supported.begin(), supported.end(), kernel) == supported.end())
+    throw std::invalid_argument(
+        fmt::format("this CPU cannot run the {} fast skinner", cpu_kernel_name(kernel)));
   for (int index : meshes) {
     const Mesh& mesh = scene.meshes[index];
     Prepared p;
@@ -452,7 +504,7 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input,
                     end - begin,
                     frame.positions.data() + p.first,
                     normals_ ? frame.normals.data() + p.first : nullptr};
-    skin_kernel(group.influences, normals_, span);
+    skin_kernel(kernel_, group.influences, normals_, span);
   }
 }
 

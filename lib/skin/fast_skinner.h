@@ -8,8 +8,8 @@
 // (and normal matrices, unless every joint of the frame is a rotation times one shared scale, when
 // the blended skin matrix transforms the normal too) are blended with 16-float fused
 // multiply-adds, which GCC vectorizes
-// (one zmm or two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline
-// and picked at run time); vertex chunks and frames are spread over a thread pool.
+// (two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline and picked
+// at run time: CpuKernel); vertex chunks and frames are spread over a thread pool.
 #pragma once
 
 #include <cstdint>
@@ -30,14 +30,25 @@ struct FrameVertices {
   std::vector<glm::vec3> positions, normals;
 };
 
+// The builds of the skinning kernel, one per x86-64 level: AVX-512 (x86-64-v4), AVX2 + FMA
+// (x86-64-v3), and the baseline every x86-64 CPU runs.
+enum class CpuKernel { kAvx512, kAvx2, kBaseline };
+// The builds this CPU runs, best first (always ending in kBaseline).
+std::vector<CpuKernel> supported_cpu_kernels();
+// "x86-64-v4 (AVX-512)", "x86-64-v3 (AVX2)", "x86-64 (baseline)".
+const char* cpu_kernel_name(CpuKernel kernel);
+
 class FastSkinner {
  public:
   // Prepares `meshes` (indices into scene.meshes; skinned and rigid alike) of `scene`, which must
-  // outlive the skinner. `normals`: also produce normals. Work runs on `pool`.
-  FastSkinner(const Scene& scene, const std::vector<int>& meshes, bool normals, ThreadPool& pool);
+  // outlive the skinner. `normals`: also produce normals. Work runs on `pool`, with `kernel`, one
+  // of supported_cpu_kernels() (the best one unless a test picks another).
+  FastSkinner(const Scene& scene, const std::vector<int>& meshes, bool normals, ThreadPool& pool,
+              CpuKernel kernel = supported_cpu_kernels().front());
   ~FastSkinner();
 
   std::size_t vertices() const { return vertices_; }
+  CpuKernel kernel() const { return kernel_; }
 
   // Starts skinning one frame per pose into `out` (resized to poses.size()) and returns; `poses`
   // and `out` must stay untouched until wait(). The skin matrices are computed here, in double,
@@ -52,6 +63,7 @@ class FastSkinner {
   const Scene& scene_;
   ThreadPool& pool_;
   bool normals_;
+  CpuKernel kernel_;
   std::size_t vertices_ = 0;
   std::vector<Prepared> meshes_;
   struct Chunk {

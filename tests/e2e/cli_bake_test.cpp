@@ -151,6 +151,8 @@ TEST(CliBakeFailures, ExitCodesAndNothingWritten) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("skinner cpu (auto: no GL context could be made)"), std::string::npos)
       << r.err;
+  // ... and which build of its kernel this CPU ran (skin/fast_skinner.h).
+  EXPECT_NE(r.err.find("fast CPU skinner kernel x86-64"), std::string::npos) << r.err;
   const nlohmann::json manifest = nlohmann::json::parse(test::read_file(out + ".json"));
   EXPECT_EQ(manifest["skinner"], "cpu");
   EXPECT_EQ(manifest["skinner_reason"], "auto: no GL context could be made");

@@ -3,6 +3,10 @@
 // each frame's bounding-box diagonal.
 #include "skin/fast_skinner.h"
 
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "anim/frame_range.h"
@@ -43,6 +47,14 @@ Agreement compare(const Scene& scene, const Pose& pose, const FrameVertices& fas
   return {diagonal > 0 ? worst / diagonal : worst, worst_normal};
 }
 
+// (normals, kernel) for every kernel build this CPU runs.
+std::vector<std::pair<bool, CpuKernel>> every_kernel_with_and_without_normals() {
+  std::vector<std::pair<bool, CpuKernel>> cases;
+  for (CpuKernel kernel : supported_cpu_kernels())
+    for (bool normals : {false, true}) cases.emplace_back(normals, kernel);
+  return cases;
+}
+
 TEST(FastSkinner, MorphSkinAndRigidMeshesMatchTheReference) {
   test::TempDir dir;
   test::write_morph_skin(dir / "morph_skin.gltf");
@@ -52,8 +64,9 @@ TEST(FastSkinner, MorphSkinAndRigidMeshesMatchTheReference) {
     SCOPED_TRACE(name);
     Diagnostics diagnostics;
     const Scene scene = load_scene((dir / name).string(), diagnostics);
-    for (bool normals : {false, true}) {
-      FastSkinner skinner(scene, all_meshes(scene), normals, pool);
+    for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
+      SCOPED_TRACE(cpu_kernel_name(kernel));
+      FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
       std::vector<Pose> poses;
       for (double t : {0.0, 0.25, 0.5, 1.0})
         poses.push_back(scene.clips.empty() ? rest_pose(scene)
@@ -97,21 +110,22 @@ TEST(FastSkinner, NormalsUnderScaledJointsMatchTheReference) {
     glm::dvec3 scale;
   };
   ThreadPool pool(2);
-  FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool);
-  for (const Case& c :
-       {Case{"rigid", root, {1, 1, 1}}, Case{"global scale", root, {0.01, 0.01, 0.01}},
-        Case{"child non-uniform", child, {1, 3, 0.5}}, Case{"child uniform", child, {2, 2, 2}}}) {
-    SCOPED_TRACE(c.name);
-    Pose pose = base;
-    pose[c.node].scale = c.scale;
-    const std::vector<Pose> poses{pose};
-    std::vector<FrameVertices> out;
-    skinner.start(poses, out);
-    skinner.wait();
-    const Agreement a = compare(scene, pose, out[0]);
-    EXPECT_LE(a.position, 1e-6);
-    EXPECT_LE(a.normal, 1e-5);
-  }
+  for (CpuKernel kernel : supported_cpu_kernels())
+    for (const Case& c :
+         {Case{"rigid", root, {1, 1, 1}}, Case{"global scale", root, {0.01, 0.01, 0.01}},
+          Case{"child non-uniform", child, {1, 3, 0.5}}, Case{"child uniform", child, {2, 2, 2}}}) {
+      SCOPED_TRACE(fmt::format("{}, {}", c.name, cpu_kernel_name(kernel)));
+      FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool, kernel);
+      Pose pose = base;
+      pose[c.node].scale = c.scale;
+      const std::vector<Pose> poses{pose};
+      std::vector<FrameVertices> out;
+      skinner.start(poses, out);
+      skinner.wait();
+      const Agreement a = compare(scene, pose, out[0]);
+      EXPECT_LE(a.position, 1e-6);
+      EXPECT_LE(a.normal, 1e-5);
+    }
 }
 
 // Normals asked for, a mesh that has none: its positions are skinned as usual and its normals are
@@ -134,15 +148,47 @@ TEST(FastSkinner, AMeshWithoutNormalsGetsZeroNormals) {
   EXPECT_LE(compare(scene, poses[0], out[0]).position, 1e-6);
 }
 
-TEST(FastSkinner, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
+}  // namespace
+
+// Test names and failure messages print a kernel by its name, not its bytes.
+void PrintTo(CpuKernel kernel, std::ostream* os) {
+  *os << cpu_kernel_name(kernel);
+}
+
+namespace {
+
+bool runs(CpuKernel kernel) {
+  const std::vector<CpuKernel> supported = supported_cpu_kernels();
+  return std::find(supported.begin(), supported.end(), kernel) != supported.end();
+}
+
+TEST(FastSkinner, PicksTheBestKernelAndRefusesOneTheCpuLacks) {
+  const std::vector<CpuKernel> supported = supported_cpu_kernels();
+  ASSERT_FALSE(supported.empty());
+  EXPECT_EQ(supported.back(), CpuKernel::kBaseline);
+  const Scene scene = morph_skin_scene();
+  ThreadPool pool(1);
+  EXPECT_EQ(FastSkinner(scene, all_meshes(scene), false, pool).kernel(), supported.front());
+  if (!runs(CpuKernel::kAvx512)) {
+    EXPECT_THROW(FastSkinner(scene, all_meshes(scene), false, pool, CpuKernel::kAvx512),
+                 std::invalid_argument);
+  }
+}
+
+// Each build of the kernel (CpuKernel) this CPU runs, not only the best one, on every shared
+// asset: together they hold vertices of 1 to 8 influences, morph targets and rigid meshes.
+class FastSkinnerKernel : public testing::TestWithParam<CpuKernel> {};
+
+TEST_P(FastSkinnerKernel, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
   SKIP_WITHOUT_SHARED_ASSETS();
+  if (!runs(GetParam())) GTEST_SKIP() << "this CPU lacks " << cpu_kernel_name(GetParam());
   ThreadPool pool(2);
   int frames = 0;
   for (const auto& file : test::loadable_shared_assets()) {
     SCOPED_TRACE(file.string());
     Diagnostics diagnostics;
     const Scene scene = load_scene(file.string(), diagnostics);
-    FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool);
+    FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool, GetParam());
     Agreement worst;
     for (size_t c = 0; c < std::max<size_t>(1, scene.clips.size()); ++c) {
       std::vector<Pose> poses;
@@ -169,6 +215,21 @@ TEST(FastSkinner, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
   }
   EXPECT_GT(frames, 1000);
 }
+
+INSTANTIATE_TEST_SUITE_P(Kernels, FastSkinnerKernel,
+                         testing::Values(CpuKernel::kAvx512, CpuKernel::kAvx2,
+                                         CpuKernel::kBaseline),
+                         [](const testing::TestParamInfo<CpuKernel>& info) -> std::string {
+                           switch (info.param) {
+                             case CpuKernel::kAvx512:
+                               return "avx512";
+                             case CpuKernel::kAvx2:
+                               return "avx2";
+                             case CpuKernel::kBaseline:
+                               return "baseline";
+                           }
+                           return "unknown";
+                         });
 
 }  // namespace
 }  // namespace skinbake
