@@ -307,11 +307,36 @@ struct FastSkinner::Prepared {
   std::vector<Target> targets;
 };
 
+namespace {
+
+// Whether the CPU (and the OS, which must save the wider registers) runs x86-64-v3 and v4 code.
+// GCC tests the levels as its own function multiversioning does. Clang 14 (Debian 12's, which
+// builds the fuzz harnesses) knows no level names, so there each level is its features that
+// cpuid reports apart; every CPU with AVX2, FMA and BMI2 also has v3's F16C, LZCNT and MOVBE.
+bool runs_v3() {
+#if defined(__clang__)
+  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+         __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
+#else
+  return __builtin_cpu_supports("x86-64-v3");
+#endif
+}
+bool runs_v4() {
+#if defined(__clang__)
+  return runs_v3() && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+         __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+         __builtin_cpu_supports("avx512cd");
+#else
+  return __builtin_cpu_supports("x86-64-v4");
+#endif
+}
+
+}  // namespace
+
 std::vector<CpuKernel> supported_cpu_kernels() {
   std::vector<CpuKernel> kernels;
-  // The levels as GCC's own function multiversioning tests them (cpuid and the OS's saved state).
-  if (__builtin_cpu_supports("x86-64-v4")) kernels.push_back(CpuKernel::kAvx512);
-  if (__builtin_cpu_supports("x86-64-v3")) kernels.push_back(CpuKernel::kAvx2);
+  if (runs_v4()) kernels.push_back(CpuKernel::kAvx512);
+  if (runs_v3()) kernels.push_back(CpuKernel::kAvx2);
   kernels.push_back(CpuKernel::kBaseline);
   return kernels;
 }
