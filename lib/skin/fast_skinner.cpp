@@ -333,11 +333,22 @@ bool runs_v4() {
 
 }  // namespace
 
+bool cpu_runs(CpuKernel kernel) {
+  switch (kernel) {
+    case CpuKernel::kAvx512:
+      return runs_v4();
+    case CpuKernel::kAvx2:
+      return runs_v3();
+    case CpuKernel::kBaseline:
+      return true;
+  }
+  return false;
+}
+
 std::vector<CpuKernel> supported_cpu_kernels() {
   std::vector<CpuKernel> kernels;
-  if (runs_v4()) kernels.push_back(CpuKernel::kAvx512);
-  if (runs_v3()) kernels.push_back(CpuKernel::kAvx2);
-  kernels.push_back(CpuKernel::kBaseline);
+  for (CpuKernel kernel : {CpuKernel::kAvx512, CpuKernel::kAvx2, CpuKernel::kBaseline})
+    if (cpu_runs(kernel)) kernels.push_back(kernel);
   return kernels;
 }
 
@@ -357,8 +368,7 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
                          ThreadPool& pool, CpuKernel kernel)
     : scene_(scene), pool_(pool), normals_(normals), kernel_(kernel) {
   // A build the CPU lacks would die of an illegal instruction on the first span.
-  const std::vector<CpuKernel> supported = supported_cpu_kernels();
-  if (std::find(supported.begin(), supported.end(), kernel) == supported.end())
+  if (!cpu_runs(kernel))
     throw std::invalid_argument(
         fmt::format("this CPU cannot run the {} fast skinner", cpu_kernel_name(kernel)));
   for (int index : meshes) {

@@ -33,6 +33,8 @@ struct FrameVertices {
 // The builds of the skinning kernel, one per x86-64 level: AVX-512 (x86-64-v4), AVX2 + FMA
 // (x86-64-v3), and the baseline every x86-64 CPU runs.
 enum class CpuKernel { kAvx512, kAvx2, kBaseline };
+// Whether this CPU (and its OS) runs `kernel`.
+bool cpu_runs(CpuKernel kernel);
 // The builds this CPU runs, best first (always ending in kBaseline).
 std::vector<CpuKernel> supported_cpu_kernels();
 // "x86-64-v4 (AVX-512)", "x86-64-v3 (AVX2)", "x86-64 (baseline)".

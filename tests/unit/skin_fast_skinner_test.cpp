@@ -157,11 +157,6 @@ void PrintTo(CpuKernel kernel, std::ostream* os) {
 
 namespace {
 
-bool runs(CpuKernel kernel) {
-  const std::vector<CpuKernel> supported = supported_cpu_kernels();
-  return std::find(supported.begin(), supported.end(), kernel) != supported.end();
-}
-
 TEST(FastSkinner, PicksTheBestKernelAndRefusesOneTheCpuLacks) {
   const std::vector<CpuKernel> supported = supported_cpu_kernels();
   ASSERT_FALSE(supported.empty());
@@ -169,7 +164,7 @@ TEST(FastSkinner, PicksTheBestKernelAndRefusesOneTheCpuLacks) {
   const Scene scene = morph_skin_scene();
   ThreadPool pool(1);
   EXPECT_EQ(FastSkinner(scene, all_meshes(scene), false, pool).kernel(), supported.front());
-  if (!runs(CpuKernel::kAvx512)) {
+  if (!cpu_runs(CpuKernel::kAvx512)) {
     EXPECT_THROW(FastSkinner(scene, all_meshes(scene), false, pool, CpuKernel::kAvx512),
                  std::invalid_argument);
   }
@@ -181,7 +176,7 @@ class FastSkinnerKernel : public testing::TestWithParam<CpuKernel> {};
 
 TEST_P(FastSkinnerKernel, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
   SKIP_WITHOUT_SHARED_ASSETS();
-  if (!runs(GetParam())) GTEST_SKIP() << "this CPU lacks " << cpu_kernel_name(GetParam());
+  if (!cpu_runs(GetParam())) GTEST_SKIP() << "this CPU lacks " << cpu_kernel_name(GetParam());
   ThreadPool pool(2);
   int frames = 0;
   for (const auto& file : test::loadable_shared_assets()) {
