@@ -7,12 +7,16 @@
 //  - Sequence/<asset>: render_sequence() as `skinbake render` runs it (drawing pipelined with
 //    readback, encoding on the writer threads), 30 frames at 1024x1024 PNG: its fps against the
 //    Draw "no_encoding" fps says whether a render is bound by drawing.
+//  - Mipmaps/<how>: a 1024x1024 sRGB texture's mipmap chain in a fresh context, as a textured
+//    render makes it before its first frame: the driver's glGenerateMipmap against the CPU's
+//    srgb_mipmaps() and one upload per level (what Renderer does).
 //   build/bench/render_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <filesystem>
 #include <map>
+#include <random>
 
 #include "anim/frame_range.h"
 #include "gl/gl_context.h"
@@ -20,6 +24,7 @@
 #include "import/load_scene.h"
 #include "render/render_sequence.h"
 #include "render/renderer.h"
+#include "render/texture_mipmaps.h"
 
 namespace skinbake {
 namespace {
@@ -116,6 +121,41 @@ void BM_EncodePng(benchmark::State& state) {
   state.counters["bytes"] = static_cast<double>(written.bytes);
 }
 
+// range(0): 1 the CPU's levels (texture_mipmaps.h), 0 the driver's glGenerateMipmap. Each
+// iteration makes a context of its own, untimed: what the driver does once per context (its
+// blitter's shaders) counts, as it does for a render.
+void BM_Mipmaps(benchmark::State& state) {
+  constexpr int kSide = 1024;
+  std::vector<std::uint8_t> rgba(static_cast<size_t>(kSide) * kSide * 4);
+  std::mt19937 random(1);
+  for (std::uint8_t& c : rgba) c = static_cast<std::uint8_t>(random() & 0xff);
+  const bool cpu = state.range(0) != 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    {  // the context is made and dropped untimed
+      const auto context = make_context();
+      state.ResumeTiming();
+      gl::Texture texture = gl::make_texture();
+      glBindTexture(GL_TEXTURE_2D, texture.id());
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, kSide, kSide, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                   rgba.data());
+      if (cpu) {
+        const std::vector<MipLevel> levels = srgb_mipmaps(rgba.data(), kSide, kSide);
+        for (size_t level = 0; level < levels.size(); ++level)
+          glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level + 1), GL_SRGB8_ALPHA8,
+                       levels[level].width, levels[level].height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                       levels[level].rgba.data());
+      } else {
+        glGenerateMipmap(GL_TEXTURE_2D);
+      }
+      glFinish();
+      state.PauseTiming();
+    }
+    state.ResumeTiming();
+  }
+  state.SetLabel(cpu ? "srgb_mipmaps" : "glGenerateMipmap");
+}
+
 // range(0): encoding threads (0: render_sequence's default).
 void BM_Sequence(benchmark::State& state, const std::string& asset) {
   const Scene* scene = scene_or_skip(asset, state);
@@ -163,6 +203,7 @@ BENCHMARK_CAPTURE(BM_Draw, CesiumMan_png, kCesiumMan, static_cast<int>(ImageForm
     ->Iterations(2)
     ->UseRealTime();
 BENCHMARK(BM_EncodePng)->DenseRange(0, 9)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_Mipmaps)->ArgName("cpu")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(BM_Draw, BrainStem_no_encoding, kBrainStem, kNoEncoding)
     ->Arg(512)
     ->Arg(1024)

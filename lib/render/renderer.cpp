@@ -9,6 +9,7 @@
 #include "gl/gl_context.h"
 #include "gl/shader_source.h"
 #include "image/image_io.h"
+#include "render/texture_mipmaps.h"
 
 namespace skinbake {
 
@@ -180,7 +181,15 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
           glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
           glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, decoded.width, decoded.height, 0, GL_RGBA,
                        GL_UNSIGNED_BYTE, decoded.rgba.data());
-          glGenerateMipmap(GL_TEXTURE_2D);
+          // The levels from the CPU: llvmpipe's glGenerateMipmap is 30 times slower
+          // (texture_mipmaps.h).
+          const std::vector<MipLevel> levels =
+              srgb_mipmaps(decoded.rgba.data(), decoded.width, decoded.height);
+          for (size_t level = 0; level < levels.size(); ++level)
+            glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level + 1), GL_SRGB8_ALPHA8,
+                         levels[level].width, levels[level].height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                         levels[level].rgba.data());
+          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()));
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
           glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
           textures_.emplace(image, std::move(texture));
