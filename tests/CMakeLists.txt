@@ -56,7 +56,12 @@ set(UNIT_TESTS
   unit/render_texture_mipmaps_test.cpp
 )
 add_executable(unit_tests ${UNIT_TESTS})
-target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf)
+target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf ${CMAKE_DL_LIBS})
+# Holds the dynamic loader's lock inside dlopen() for skin_fast_skinner_test.cpp.
+add_library(loader_lock_module MODULE support/loader_lock_module.cpp)
+add_dependencies(unit_tests loader_lock_module)
+target_compile_definitions(unit_tests PRIVATE
+  SKINBAKE_LOADER_LOCK_MODULE="$<TARGET_FILE:loader_lock_module>")
 gtest_discover_tests(unit_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(e2e_tests e2e/cli_info_test.cpp e2e/cli_bake_test.cpp e2e/cli_render_test.cpp e2e/render_golden_test.cpp e2e/cli_weights_test.cpp e2e/cli_diff_test.cpp e2e/example_test.cpp e2e/cli_deformation_test.cpp e2e/cli_help_test.cpp e2e/cli_reliability_test.cpp e2e/cli_startup_test.cpp e2e/cli_usd_test.cpp e2e/cli_shard_test.cpp e2e/cli_batch_test.cpp e2e/cli_vat_test.cpp e2e/cli_video_test.cpp e2e/cli_annotations_test.cpp e2e/cli_passes_test.cpp e2e/cli_cameras_test.cpp)

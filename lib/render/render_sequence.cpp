@@ -207,9 +207,14 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   RenderSequenceReport report;
   // The image codec links in on another thread once the context is made: begun before, it held
   // the loader's lock, and the context's own dlopen() of Mesa and LLVM waited for the whole of
-  // OpenImageIO's (strace). An untextured asset's shaders and camera pass now overlap it; a
-  // textured one's Renderer waits for it to decode the textures.
+  // OpenImageIO's (strace). The lock is held throughout, and pthread_create() takes it too, so
+  // the fast CPU skinner's threads (camera bounds, annotation boxes) start before: made after,
+  // they kept a CesiumMan render's main thread waiting 0.3-0.4 s. The renderer's set-up (its
+  // textures wait for the codec, at the first frame) and the camera pass then overlap the load;
+  // the first frame's shader compilation cannot, since llvmpipe's JIT looks symbols up under
+  // the same lock (a frame drawn early to compile them waited for the whole load: gdb).
   const std::unique_ptr<GlContext> context = create_gl_context(options.gl);
+  ThreadPool skinning_pool;
   const std::future<void> codec_loading = prefetch_image_codec();
   report.gl = context->info();
   RenderSettings draw_settings = settings;
@@ -233,10 +238,9 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   // GPU skinning pass; dual-quaternion skinning, which it does not do, keeps the GPU pass.
   Bounds bounds;
   if (settings.skinning == SkinningMethod::kLinear) {
-    ThreadPool pool;
     std::vector<Pose> poses;
     std::vector<FrameVertices> posed;
-    FastSkinner fast(scene, all_meshes(scene), /*normals=*/false, pool);
+    FastSkinner fast(scene, all_meshes(scene), /*normals=*/false, skinning_pool);
     for (int frame = range.first; frame <= range.last; ++frame) {
       poses.push_back(pose_at(frame));
       if (frame < range.last && poses.size() < 32) continue;
@@ -357,7 +361,6 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   // from the fast CPU skinner (positions only), once for all views, not a second GPU pass.
   KeypointSet keypoints;
   std::unique_ptr<CocoWriter> coco;
-  std::unique_ptr<ThreadPool> annotation_pool;
   std::unique_ptr<FastSkinner> box_skinner;
   const double epsilon = options.occlusion_epsilon >= 0 ? options.occlusion_epsilon
                                                         : 0.05 * glm::length(bounds.hi - bounds.lo);
@@ -366,8 +369,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (!options.coco.empty())
       coco = std::make_unique<CocoWriter>(keypoints,
                                           std::filesystem::path(scene.source).stem().string());
-    annotation_pool = std::make_unique<ThreadPool>();
-    box_skinner = std::make_unique<FastSkinner>(scene, all_meshes(scene), false, *annotation_pool);
+    box_skinner = std::make_unique<FastSkinner>(scene, all_meshes(scene), false, skinning_pool);
     if (options.annotations)
       for (const View& view : views) std::filesystem::create_directories(view.dir / "annotations");
   }

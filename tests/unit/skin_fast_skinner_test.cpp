@@ -3,8 +3,17 @@
 // each frame's bounding-box diagonal.
 #include "skin/fast_skinner.h"
 
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdlib>
+#include <mutex>
 #include <stdexcept>
+#include <string>
+#include <thread>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -12,6 +21,7 @@
 #include "anim/frame_range.h"
 #include "import/load_scene.h"
 #include "skin/cpu_skinner.h"
+#include "skin/morph.h"
 #include "support/gltf_json.h"
 #include "support/morph_assets.h"
 #include "support/temp_dir.h"
@@ -146,6 +156,62 @@ TEST(FastSkinner, AMeshWithoutNormalsGetsZeroNormals) {
   ASSERT_EQ(out[0].normals.size(), scene.meshes[0].positions.size());
   for (const glm::vec3& n : out[0].normals) EXPECT_EQ(n, glm::vec3(0.0f));
   EXPECT_LE(compare(scene, poses[0], out[0]).position, 1e-6);
+}
+
+// A render loads the image codec on another thread while its camera pass skins every frame, and
+// that dlopen() holds the dynamic loader's lock for 0.3-0.5 s. The skinner must not need the
+// lock: the first use of a thread_local vector (the morphed positions once were) registers its
+// destructor under it, and the camera pass then waited for the whole load. Here a module holds
+// the lock inside dlopen() while pool threads, started before, skin morph targets for the first
+// time; a watchdog releases the module after 30 s, so that a regression fails, not hangs.
+TEST(FastSkinner, SkinsWhileAnotherThreadHoldsTheLoaderLock) {
+  const Scene scene = morph_skin_scene();
+  const Pose pose = sample_clip(scene, scene.clips[0], 0.5);
+  const std::vector<double> weights = mesh_morph_weights(scene.meshes[0], pose);
+  ASSERT_TRUE(std::any_of(weights.begin(), weights.end(), [](double w) { return w != 0; }));
+  ThreadPool pool(2);  // as render_sequence's: started before the codec's load
+  int entered[2], release[2];
+  ASSERT_EQ(pipe(entered), 0);
+  ASSERT_EQ(pipe(release), 0);
+  setenv("SKINBAKE_LOADER_LOCK_ENTERED_FD", std::to_string(entered[1]).c_str(), 1);
+  setenv("SKINBAKE_LOADER_LOCK_RELEASE_FD", std::to_string(release[0]).c_str(), 1);
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool skinned = false, released = false;
+  auto release_module = [&] {  // with `mutex` held
+    if (released) return;
+    released = true;
+    const char byte = 1;
+    EXPECT_EQ(write(release[1], &byte, 1), 1);
+  };
+  std::thread watchdog([&] {
+    std::unique_lock<std::mutex> lock(mutex);
+    changed.wait_for(lock, std::chrono::seconds(30), [&] { return skinned; });
+    release_module();
+  });
+  std::thread loader([] { EXPECT_NE(dlopen(SKINBAKE_LOADER_LOCK_MODULE, RTLD_NOW), nullptr); });
+  char byte = 0;
+  EXPECT_EQ(read(entered[0], &byte, 1), 1);  // the module's constructor runs: the lock is held
+
+  FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool);
+  std::vector<FrameVertices> out;
+  skinner.start({pose}, out);
+  skinner.wait();
+  bool skinned_while_held = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    skinned_while_held = !released;
+    skinned = true;
+    release_module();
+  }
+  changed.notify_all();
+  watchdog.join();
+  loader.join();
+  unsetenv("SKINBAKE_LOADER_LOCK_ENTERED_FD");
+  unsetenv("SKINBAKE_LOADER_LOCK_RELEASE_FD");
+  for (int fd : {entered[0], entered[1], release[0], release[1]}) close(fd);
+  EXPECT_TRUE(skinned_while_held) << "the skinner waited for the loader's lock";
+  EXPECT_LE(compare(scene, pose, out[0]).position, 1e-6);
 }
 
 }  // namespace
