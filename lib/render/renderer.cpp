@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -87,7 +88,10 @@ gl::Framebuffer make_framebuffer(GLuint color, GLuint distance, GLuint depth) {
 }  // namespace
 
 Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnostics& diagnostics)
-    : scene_(scene), settings_(settings), skinner_(scene, all_meshes(scene), settings.skinning) {
+    : scene_(scene),
+      settings_(settings),
+      diagnostics_(diagnostics),
+      skinner_(scene, all_meshes(scene), settings.skinning) {
   const bool passes = settings.passes.any();
   pass_targets_ = pass_targets(settings.passes);
   if (passes) {
@@ -170,35 +174,12 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     } else if (!mesh.colors.empty()) {
       draw.colors = upload(GL_ARRAY_BUFFER, mesh.colors.data(), mesh.colors.size() * 16);
     }
+    // Decoded at the first submit() (load_textures): the set-up here need not wait for the
+    // image codec.
     const int image = override_colors ? -1 : mesh.material.base_color_texture;
-    if (image >= 0 && image < static_cast<int>(scene.images.size()) && !mesh.uv0.empty()) {
-      if (!textures_.count(image) && !scene.images[image].encoded.empty()) {
-        try {
-          const DecodedImage decoded =
-              decode_texture(scene.images[image], fmt::format("{}: image {}", scene.source, image));
-          gl::Texture texture = gl::make_texture();
-          glBindTexture(GL_TEXTURE_2D, texture.id());
-          glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-          glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, decoded.width, decoded.height, 0, GL_RGBA,
-                       GL_UNSIGNED_BYTE, decoded.rgba.data());
-          // The levels from the CPU: llvmpipe's glGenerateMipmap is 30 times slower
-          // (texture_mipmaps.h).
-          const std::vector<MipLevel> levels =
-              srgb_mipmaps(decoded.rgba.data(), decoded.width, decoded.height);
-          for (size_t level = 0; level < levels.size(); ++level)
-            glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level + 1), GL_SRGB8_ALPHA8,
-                         levels[level].width, levels[level].height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                         levels[level].rgba.data());
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()));
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-          glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-          textures_.emplace(image, std::move(texture));
-        } catch (const InputError& e) {
-          diagnostics.warn(std::string(e.what()) + "; the base colour factor is used alone");
-        }
-      }
-      if (textures_.count(image)) draw.texture = image;
-    }
+    if (image >= 0 && image < static_cast<int>(scene.images.size()) && !mesh.uv0.empty() &&
+        !scene.images[image].encoded.empty())
+      draw.texture = image;
     if (settings.passes.joint && mesh.skinned()) {
       const std::vector<VertexJoints>& joints = vertex_joints[m];
       std::vector<std::uint32_t> ids;
@@ -278,6 +259,53 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   SKINBAKE_GL_CHECK("setting up the renderer");
 }
 
+namespace {
+
+// Uploads `rgba` (width x height, sRGB colour, linear alpha) with its mipmap chain into the
+// bound GL_TEXTURE_2D. The levels come from the CPU: llvmpipe's glGenerateMipmap is 10 times
+// slower (texture_mipmaps.h).
+void upload_srgb_texture(const std::uint8_t* rgba, int width, int height) {
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               rgba);
+  const std::vector<MipLevel> levels = srgb_mipmaps(rgba, width, height);
+  for (size_t level = 0; level < levels.size(); ++level)
+    glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level + 1), GL_SRGB8_ALPHA8, levels[level].width,
+                 levels[level].height, 0, GL_RGBA, GL_UNSIGNED_BYTE, levels[level].rgba.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+}
+
+}  // namespace
+
+void Renderer::load_textures() {
+  if (textures_loaded_) return;
+  textures_loaded_ = true;
+  std::map<int, bool> decoded_ok;  // by scene image index
+  for (MeshDraw& draw : draws_) {
+    const int image = draw.texture;
+    if (image < 0) continue;
+    if (!decoded_ok.count(image)) {
+      try {
+        const DecodedImage decoded =
+            decode_texture(scene_.images[image], fmt::format("{}: image {}", scene_.source, image));
+        gl::Texture texture = gl::make_texture();
+        glBindTexture(GL_TEXTURE_2D, texture.id());
+        upload_srgb_texture(decoded.rgba.data(), decoded.width, decoded.height);
+        textures_.emplace(image, std::move(texture));
+        decoded_ok[image] = true;
+      } catch (const InputError& e) {
+        diagnostics_.warn(std::string(e.what()) + "; the base colour factor is used alone");
+        decoded_ok[image] = false;
+      }
+    }
+    if (!decoded_ok[image]) draw.texture = -1;
+  }
+  glBindTexture(GL_TEXTURE_2D, 0);
+  SKINBAKE_GL_CHECK("uploading the textures");
+}
+
 Bounds Renderer::bounds(const Pose& pose) {
   skinner_.submit(pose);
   ++skinning_passes_;
@@ -288,6 +316,7 @@ Bounds Renderer::bounds(const Pose& pose) {
 }
 
 void Renderer::submit(const Pose& pose, const std::vector<Camera>& cameras) {
+  load_textures();
   if (in_flight_ == kFramesInFlight)
     throw std::logic_error("Renderer::submit with every readback in flight");
   if (cameras.empty() || static_cast<int>(cameras.size()) > views_)

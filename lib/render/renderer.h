@@ -49,8 +49,9 @@ struct RenderSettings {
 
 class Renderer {
  public:
-  // Uploads every mesh of `scene` (skinned and rigid) and decodes its textures (a texture that
-  // cannot be decoded is a warning in `diagnostics`; its materials use their factor alone).
+  // Uploads every mesh of `scene` (skinned and rigid). Its textures are decoded at the first
+  // submit(), which needs the image codec (a texture that cannot be decoded is a warning in
+  // `diagnostics`, which must outlive the renderer; its materials use their factor alone).
   Renderer(const Scene& scene, const RenderSettings& settings, Diagnostics& diagnostics);
 
   // World-space bounds of every mesh at `pose` (from the GPU-skinned vertices).
@@ -83,7 +84,7 @@ class Renderer {
   struct MeshDraw {
     size_t first_vertex = 0, vertices = 0, triangles = 0;
     gl::Buffer indices, uvs, colors;
-    int texture = -1;  // index into textures_, -1 none
+    int texture = -1;  // scene image index (textures_' key), -1 none
     glm::vec4 factor{1.0f};
     bool map_weight = false;              // RenderSettings::map_weight
     gl::Buffer joint_ids, joint_weights;  // passes: VertexJoints, skinned meshes only
@@ -94,11 +95,15 @@ class Renderer {
   // pass targets too (SKINBAKE_PASSES).
   void draw_meshes(const gl::Program& program, bool passes, const glm::mat4& view,
                    const glm::mat4& view_projection, GLuint positions, GLuint normals);
+  // Decodes and uploads the textures, once.
+  void load_textures();
   const Scene& scene_;
   RenderSettings settings_;
+  Diagnostics& diagnostics_;
   GpuSkinner skinner_;
   std::vector<MeshDraw> draws_;
   std::map<int, gl::Texture> textures_;  // by scene image index
+  bool textures_loaded_ = false;
   // program_ draws the colour (and without MSAA the passes); pass_program_ the passes alone.
   gl::Program program_, pass_program_;
   gl::VertexArray vao_;
