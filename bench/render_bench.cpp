@@ -9,7 +9,7 @@
 //    Draw "no_encoding" fps says whether a render is bound by drawing.
 //  - Mipmaps/<how>: a 1024x1024 sRGB texture's mipmap chain in a fresh context, as a textured
 //    render makes it before its first frame: the driver's glGenerateMipmap against the CPU's
-//    srgb_mipmaps() and one upload per level (what Renderer does).
+//    srgb_mipmaps() uploaded level by level (upload_srgb_texture, as Renderer does).
 //   build/bench/render_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -137,15 +137,11 @@ void BM_Mipmaps(benchmark::State& state) {
       state.ResumeTiming();
       gl::Texture texture = gl::make_texture();
       glBindTexture(GL_TEXTURE_2D, texture.id());
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, kSide, kSide, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                   rgba.data());
       if (cpu) {
-        const std::vector<MipLevel> levels = srgb_mipmaps(rgba.data(), kSide, kSide);
-        for (size_t level = 0; level < levels.size(); ++level)
-          glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level + 1), GL_SRGB8_ALPHA8,
-                       levels[level].width, levels[level].height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-                       levels[level].rgba.data());
+        upload_srgb_texture(rgba.data(), kSide, kSide);
       } else {
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, kSide, kSide, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                     rgba.data());
         glGenerateMipmap(GL_TEXTURE_2D);
       }
       glFinish();

@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <set>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -259,34 +260,14 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   SKINBAKE_GL_CHECK("setting up the renderer");
 }
 
-namespace {
-
-// Uploads `rgba` (width x height, sRGB colour, linear alpha) with its mipmap chain into the
-// bound GL_TEXTURE_2D. The levels come from the CPU: llvmpipe's glGenerateMipmap is 10 times
-// slower (texture_mipmaps.h).
-void upload_srgb_texture(const std::uint8_t* rgba, int width, int height) {
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-               rgba);
-  const std::vector<MipLevel> levels = srgb_mipmaps(rgba, width, height);
-  for (size_t level = 0; level < levels.size(); ++level)
-    glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level + 1), GL_SRGB8_ALPHA8, levels[level].width,
-                 levels[level].height, 0, GL_RGBA, GL_UNSIGNED_BYTE, levels[level].rgba.data());
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()));
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-}
-
-}  // namespace
-
 void Renderer::load_textures() {
   if (textures_loaded_) return;
   textures_loaded_ = true;
-  std::map<int, bool> decoded_ok;  // by scene image index
+  std::set<int> failed;  // scene image indices, each warned about once
   for (MeshDraw& draw : draws_) {
     const int image = draw.texture;
     if (image < 0) continue;
-    if (!decoded_ok.count(image)) {
+    if (!textures_.count(image) && !failed.count(image)) {
       try {
         const DecodedImage decoded =
             decode_texture(scene_.images[image], fmt::format("{}: image {}", scene_.source, image));
@@ -294,13 +275,12 @@ void Renderer::load_textures() {
         glBindTexture(GL_TEXTURE_2D, texture.id());
         upload_srgb_texture(decoded.rgba.data(), decoded.width, decoded.height);
         textures_.emplace(image, std::move(texture));
-        decoded_ok[image] = true;
       } catch (const InputError& e) {
         diagnostics_.warn(std::string(e.what()) + "; the base colour factor is used alone");
-        decoded_ok[image] = false;
+        failed.insert(image);
       }
     }
-    if (!decoded_ok[image]) draw.texture = -1;
+    if (!textures_.count(image)) draw.texture = -1;
   }
   glBindTexture(GL_TEXTURE_2D, 0);
   SKINBAKE_GL_CHECK("uploading the textures");

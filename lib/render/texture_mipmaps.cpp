@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include <glad/gl.h>
+
 #include "image/image_io.h"
 
 namespace skinbake {
@@ -62,6 +64,19 @@ std::vector<MipLevel> srgb_mipmaps(const std::uint8_t* rgba, int width, int heig
     std::swap(above, below);
   }
   return levels;
+}
+
+void upload_srgb_texture(const std::uint8_t* rgba, int width, int height) {
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               rgba);
+  const std::vector<MipLevel> levels = srgb_mipmaps(rgba, width, height);
+  for (size_t level = 0; level < levels.size(); ++level)
+    glTexImage2D(GL_TEXTURE_2D, static_cast<GLint>(level + 1), GL_SRGB8_ALPHA8, levels[level].width,
+                 levels[level].height, 0, GL_RGBA, GL_UNSIGNED_BYTE, levels[level].rgba.data());
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, static_cast<GLint>(levels.size()));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
 }
 
 }  // namespace skinbake

@@ -20,4 +20,8 @@ struct MipLevel {
 // Each level is filtered from the unrounded level above. Empty for a 1x1 image.
 std::vector<MipLevel> srgb_mipmaps(const std::uint8_t* rgba, int width, int height);
 
+// Uploads that image as GL_SRGB8_ALPHA8 with its srgb_mipmaps() levels into the GL_TEXTURE_2D
+// bound in the current context, and sets trilinear filtering.
+void upload_srgb_texture(const std::uint8_t* rgba, int width, int height);
+
 }  // namespace skinbake

@@ -495,21 +495,20 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
       [this, chunks, frames, &out](std::size_t task) {
         const Chunk& chunk = chunks_[task % chunks];
         const std::size_t first_frame = task / chunks * kFramesPerTask;
+        MorphScratch scratch;  // reused across the task's frames
         for (std::size_t f = first_frame; f < std::min(frames, first_frame + kFramesPerTask); ++f)
-          skin_chunk(chunk, inputs_[f], out[f]);
+          skin_chunk(chunk, inputs_[f], out[f], scratch);
       },
       runs * chunks);
 }
 
-void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input,
-                             FrameVertices& frame) const {
+void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input, FrameVertices& frame,
+                             MorphScratch& scratch) const {
   const Prepared& p = meshes_[chunk.mesh];
   // Morph first (SPEC.md): this chunk's positions and normals plus the active deltas.
-  // Pointers to the chunk's first prepared vertex. The morphed copies are the call's own, not
-  // thread_local: a thread_local vector's first use registers its destructor under the dynamic
-  // loader's lock, and a render's camera pass then waited for all of the image codec's dlopen()
-  // on another thread (0.3-0.4 s: render_sequence.cpp).
-  std::vector<float> morphed_positions, morphed_normals;
+  // Pointers to the chunk's first prepared vertex.
+  std::vector<float>& morphed_positions = scratch.positions;
+  std::vector<float>& morphed_normals = scratch.normals;
   const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
   const float* positions = p.positions.data() + at;
   const float* normals = p.normals.empty() ? nullptr : p.normals.data() + at;

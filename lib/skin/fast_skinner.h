@@ -82,8 +82,16 @@ class FastSkinner {
     std::vector<std::vector<std::pair<int, float>>> targets;
   };
   std::vector<FrameInput> inputs_;
+  // A task's morphed copies of a chunk's positions and normals, kept for its frames. Not
+  // thread_local: a thread_local vector's first use registers its destructor under the dynamic
+  // loader's lock, and a render's camera pass then waited for all of the image codec's dlopen()
+  // on another thread (0.3-0.4 s: render_sequence.cpp).
+  struct MorphScratch {
+    std::vector<float> positions, normals;
+  };
   // Skins one chunk of one frame.
-  void skin_chunk(const Chunk& chunk, const FrameInput& input, FrameVertices& frame) const;
+  void skin_chunk(const Chunk& chunk, const FrameInput& input, FrameVertices& frame,
+                  MorphScratch& scratch) const;
 };
 
 }  // namespace skinbake
