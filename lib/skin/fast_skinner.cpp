@@ -59,9 +59,17 @@ bool similarities_of_one_scale(const std::vector<glm::dmat4>& skin) {
   return true;
 }
 
-// What one chunk of one group needs. Vertices are in prepared order; `outputs` maps them back.
+// Frames a span skins at once: a task's frames share a chunk's inputs, so that two frames per
+// pass read each vertex's joints, weights and position once for both (loads were the loop's
+// bound: 18 per vertex at 4 influences, 13 per vertex and frame for two; perf annotate).
+constexpr int kFramesAtOnce = 2;
+
+// What one chunk of one group needs, for `frames` (1 or kFramesAtOnce) frames that share the
+// chunk's (unmorphed or equally morphed) positions and normals. Vertices are in prepared order;
+// `outputs` maps them back.
 struct Span {
-  const float* palette;
+  int frames;
+  const float* palette[kFramesAtOnce];  // per frame
   // `influences` per vertex: each joint's palette entry as a float offset (kEntry * joint), so
   // that the kernel adds it to the palette without widening or scaling an index (four
   // instructions less per influence than a 16-bit joint index: perf annotate).
@@ -69,8 +77,8 @@ struct Span {
   const float* weights;    // `influences` per vertex
   const float* positions;  // 3 per vertex
   const float* normals;    // 3 per vertex, or null
-  // The palette's joints are similarities of one scale, so that each normal matrix is the skin
-  // matrix over that scale squared: normals then come from the blended skin matrix.
+  // Every frame's palette joints are similarities of one scale, so that each normal matrix is
+  // the skin matrix over that scale squared: normals then come from the blended skin matrix.
   bool normals_from_skin;
   // Per vertex, where its output position (and normal) is, as a byte offset into out_positions
   // (out_normals): 12 times its mesh vertex index, stored there without scaling an index (with
@@ -78,8 +86,8 @@ struct Span {
   // normals at 8; neither change alone measured beyond the noise: skinner_bench).
   const std::uint32_t* outputs;
   std::size_t count;
-  glm::vec3* out_positions;  // at outputs[]
-  glm::vec3* out_normals;    // at outputs[], or null
+  glm::vec3* out_positions[kFramesAtOnce];  // per frame, at outputs[]
+  glm::vec3* out_normals[kFramesAtOnce];    // per frame, at outputs[], or null
 };
 
 // Eight floats as one value: GCC's vector extension, one ymm register under AVX2 and AVX-512
@@ -163,17 +171,21 @@ inline __attribute__((always_inline)) glm::vec3& at(glm::vec3* base, std::uint32
   return *reinterpret_cast<glm::vec3*>(reinterpret_cast<char*>(base) + offset);
 }
 
-template <int K, Normals kNormals>
+template <int K, Normals kNormals, int F>
 inline __attribute__((always_inline)) void skin_span(const Span& s) {
   // Locals, not s's members, in the loops: the output stores could alias s as far as the
   // compiler knows, and it reloaded every pointer after each of them.
   const std::uint32_t* const outputs = s.outputs;
-  glm::vec3* const out_positions = s.out_positions;
-  glm::vec3* const out_normals = s.out_normals;
   const float* const normals = s.normals;
+  const float* palette[F];
+  glm::vec3* out_positions[F];
+  glm::vec3* out_normals[F];
+  for (int f = 0; f < F; ++f)
+    palette[f] = s.palette[f], out_positions[f] = s.out_positions[f],
+    out_normals[f] = s.out_normals[f];
   // Past a short last block the entries are stale: normalized with the rest, never stored.
-  Float4 unnormalized[kNormalBlock] = {};
-  float inverse[kNormalBlock];
+  Float4 unnormalized[F][kNormalBlock] = {};
+  float inverse[F][kNormalBlock];
   // Positions only: the whole span is one block.
   const std::size_t block_size = kNormals == kNone ? s.count : kNormalBlock;
   for (std::size_t block = 0; block < s.count; block += block_size) {
@@ -183,64 +195,82 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
     for (std::size_t i = block; i < block_end; ++i) {
       const std::uint32_t* entries = s.entries + K * i;
       const float* weights = s.weights + K * i;
-      // m: the blended skin matrix's columns; nm: the blended normal matrix's.
-      const float* first = s.palette + entries[0];
-      // One influence: its normalized weight is exactly 1 (w / w), so the entry is the matrix.
-      Float8 m_lo = load8(first), m_hi = load8(first + 8);
-      if constexpr (K > 1) m_lo *= weights[0], m_hi *= weights[0];
-      Float8 nm_lo{}, nm_hi{};
-      if constexpr (kNormals == kOwnMatrix) {
-        nm_lo = load8(first + 16), nm_hi = load8(first + 24);
-        if constexpr (K > 1) nm_lo *= weights[0], nm_hi *= weights[0];
+      // m: each frame's blended skin matrix's columns; nm: its blended normal matrix's.
+      Float8 m_lo[F], m_hi[F], nm_lo[F], nm_hi[F];
+      for (int f = 0; f < F; ++f) {
+        const float* first = palette[f] + entries[0];
+        // One influence: its normalized weight is exactly 1 (w / w), so the entry is the matrix.
+        m_lo[f] = load8(first), m_hi[f] = load8(first + 8);
+        if constexpr (K > 1) m_lo[f] *= weights[0], m_hi[f] *= weights[0];
+        if constexpr (kNormals == kOwnMatrix) {
+          nm_lo[f] = load8(first + 16), nm_hi[f] = load8(first + 24);
+          if constexpr (K > 1) nm_lo[f] *= weights[0], nm_hi[f] *= weights[0];
+        }
       }
       for (int k = 1; k < K; ++k) {
-        const float* entry = s.palette + entries[k];
-        m_lo += weights[k] * load8(entry);
-        m_hi += weights[k] * load8(entry + 8);
-        if constexpr (kNormals == kOwnMatrix) {
-          nm_lo += weights[k] * load8(entry + 16);
-          nm_hi += weights[k] * load8(entry + 24);
+        const float w = weights[k];
+        for (int f = 0; f < F; ++f) {
+          const float* entry = palette[f] + entries[k];
+          m_lo[f] += w * load8(entry);
+          m_hi[f] += w * load8(entry + 8);
+          if constexpr (kNormals == kOwnMatrix) {
+            nm_lo[f] += w * load8(entry + 16);
+            nm_hi[f] += w * load8(entry + 24);
+          }
         }
       }
       // (x, y, z) read as eight floats (the arrays end in kPadding floats).
-      const Float4 p = transform(m_lo, m_hi, load8(s.positions + 3 * i), 1.0f);
-      at(out_positions, outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+      const Float8 position = load8(s.positions + 3 * i);
+      for (int f = 0; f < F; ++f) {
+        const Float4 p = transform(m_lo[f], m_hi[f], position, 1.0f);
+        at(out_positions[f], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+      }
       if constexpr (kNormals != kNone) {
-        const Float4 n = kNormals == kOwnMatrix
-                             ? transform(nm_lo, nm_hi, load8(normals + 3 * i), 0.0f)
-                             : transform(m_lo, m_hi, load8(normals + 3 * i), 0.0f);
-        unnormalized[i - block] = n;  // its fourth lane is 0: every palette column's is
+        const Float8 normal = load8(normals + 3 * i);
+        // Each n's fourth lane is 0: every palette column's is.
+        for (int f = 0; f < F; ++f)
+          unnormalized[f][i - block] = kNormals == kOwnMatrix
+                                           ? transform(nm_lo[f], nm_hi[f], normal, 0.0f)
+                                           : transform(m_lo[f], m_hi[f], normal, 0.0f);
       }
     }
     if constexpr (kNormals != kNone) {
-      inverse_lengths(unnormalized, block_end - block, inverse);
-      for (std::size_t i = block; i < block_end; ++i) {
-        const Float4 n = unnormalized[i - block] * inverse[i - block];
-        at(out_normals, outputs[i]) = glm::vec3(n[0], n[1], n[2]);
+      for (int f = 0; f < F; ++f) {
+        inverse_lengths(unnormalized[f], block_end - block, inverse[f]);
+        for (std::size_t i = block; i < block_end; ++i) {
+          const Float4 n = unnormalized[f][i - block] * inverse[f][i - block];
+          at(out_normals[f], outputs[i]) = glm::vec3(n[0], n[1], n[2]);
+        }
       }
     }
   }
+}
+
+template <int K, Normals kNormals>
+inline __attribute__((always_inline)) void skin_frames(const Span& s) {
+  if (s.frames == kFramesAtOnce) return skin_span<K, kNormals, kFramesAtOnce>(s);
+  skin_span<K, kNormals, 1>(s);
 }
 
 template <Normals kNormals>
 inline __attribute__((always_inline)) void skin_group(int influences, const Span& s) {
   switch (influences) {
     case 1:
-      return skin_span<1, kNormals>(s);
+      return skin_frames<1, kNormals>(s);
     case 2:
-      return skin_span<2, kNormals>(s);
+      return skin_frames<2, kNormals>(s);
     case 3:
-      return skin_span<3, kNormals>(s);
+      return skin_frames<3, kNormals>(s);
     case 4:
-      return skin_span<4, kNormals>(s);
+      return skin_frames<4, kNormals>(s);
     case 5:
-      return skin_span<5, kNormals>(s);
+      return skin_frames<5, kNormals>(s);
     case 6:
-      return skin_span<6, kNormals>(s);
+      return skin_frames<6, kNormals>(s);
     case 7:
-      return skin_span<7, kNormals>(s);
+      return skin_frames<7, kNormals>(s);
     default:
-      return skin_span<8, kNormals>(s);
+      return skin_frames<8, kNormals>(s);
   }
 }
 
@@ -249,7 +279,9 @@ inline __attribute__((always_inline)) void skin_any(int influences, bool normals
   if (!normals || !s.normals) {
     skin_group<kNone>(influences, s);
     if (normals)  // the mesh has none: zero, as FrameVertices says
-      for (std::size_t i = 0; i < s.count; ++i) at(s.out_normals, s.outputs[i]) = glm::vec3(0.0f);
+      for (int f = 0; f < s.frames; ++f)
+        for (std::size_t i = 0; i < s.count; ++i)
+          at(s.out_normals[f], s.outputs[i]) = glm::vec3(0.0f);
   } else if (s.normals_from_skin && influences > 1)
     skin_group<kFromSkin>(influences, s);
   else  // one influence: the normal matrix costs one more load, not a blend
@@ -495,24 +527,38 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
       [this, chunks, frames, &out](std::size_t task) {
         const Chunk& chunk = chunks_[task % chunks];
         const std::size_t first_frame = task / chunks * kFramesPerTask;
+        const std::size_t last_frame = std::min(frames, first_frame + kFramesPerTask);
         MorphScratch scratch;  // reused across the task's frames
-        for (std::size_t f = first_frame; f < std::min(frames, first_frame + kFramesPerTask); ++f)
-          skin_chunk(chunk, inputs_[f], out[f], scratch);
+        for (std::size_t f = first_frame; f < last_frame;) {
+          const int count = f + 1 < last_frame && same_vertices(chunk, inputs_[f], inputs_[f + 1])
+                                ? kFramesAtOnce
+                                : 1;
+          skin_chunk(chunk, &inputs_[f], &out[f], count, scratch);
+          f += static_cast<std::size_t>(count);
+        }
       },
       runs * chunks);
 }
 
-void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input, FrameVertices& frame,
-                             MorphScratch& scratch) const {
+bool FastSkinner::same_vertices(const Chunk& chunk, const FrameInput& a,
+                                const FrameInput& b) const {
+  const std::size_t slot = palette_slot(chunk.mesh);
+  return a.targets[chunk.mesh] == b.targets[chunk.mesh] &&
+         a.normals_from_skin[slot] == b.normals_from_skin[slot];
+}
+
+void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, FrameVertices* frames,
+                             int count, MorphScratch& scratch) const {
   const Prepared& p = meshes_[chunk.mesh];
-  // Morph first (SPEC.md): this chunk's positions and normals plus the active deltas.
+  // Morph first (SPEC.md): this chunk's positions and normals plus the active deltas, the same
+  // for each of the `count` frames (same_vertices).
   // Pointers to the chunk's first prepared vertex.
   std::vector<float>& morphed_positions = scratch.positions;
   std::vector<float>& morphed_normals = scratch.normals;
   const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
   const float* positions = p.positions.data() + at;
   const float* normals = p.normals.empty() ? nullptr : p.normals.data() + at;
-  const auto& active = input.targets[chunk.mesh];
+  const auto& active = inputs[0].targets[chunk.mesh];
   if (!active.empty()) {
     morphed_positions.assign(positions, positions + n + kPadding);  // with the padding
     if (normals) morphed_normals.assign(normals, normals + n + kPadding);
@@ -526,21 +572,26 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput& input, FrameV
     positions = morphed_positions.data();
     if (normals) normals = morphed_normals.data();
   }
+  const std::size_t slot = palette_slot(chunk.mesh);
   for (const Prepared::Group& group : p.groups) {
     const std::size_t begin = std::max(group.begin, chunk.begin);
     const std::size_t end = std::min(group.end, chunk.end);
     if (begin >= end) continue;
     const std::size_t k = static_cast<std::size_t>(group.influences);
-    const Span span{input.palettes[palette_slot(chunk.mesh)].data(),
-                    group.entries.data() + k * (begin - group.begin),
-                    group.weights.data() + k * (begin - group.begin),
-                    positions + 3 * (begin - chunk.begin),
-                    normals ? normals + 3 * (begin - chunk.begin) : nullptr,
-                    input.normals_from_skin[palette_slot(chunk.mesh)] != 0,
-                    p.outputs.data() + begin,
-                    end - begin,
-                    frame.positions.data() + p.first,
-                    normals_ ? frame.normals.data() + p.first : nullptr};
+    Span span{};
+    span.frames = count;
+    for (int f = 0; f < count; ++f) {
+      span.palette[f] = inputs[f].palettes[slot].data();
+      span.out_positions[f] = frames[f].positions.data() + p.first;
+      span.out_normals[f] = normals_ ? frames[f].normals.data() + p.first : nullptr;
+    }
+    span.entries = group.entries.data() + k * (begin - group.begin);
+    span.weights = group.weights.data() + k * (begin - group.begin);
+    span.positions = positions + 3 * (begin - chunk.begin);
+    span.normals = normals ? normals + 3 * (begin - chunk.begin) : nullptr;
+    span.normals_from_skin = inputs[0].normals_from_skin[slot] != 0;
+    span.outputs = p.outputs.data() + begin;
+    span.count = end - begin;
     skin_kernel(kernel_, group.influences, normals_, span);
   }
 }

@@ -89,8 +89,12 @@ class FastSkinner {
   struct MorphScratch {
     std::vector<float> positions, normals;
   };
-  // Skins one chunk of one frame.
-  void skin_chunk(const Chunk& chunk, const FrameInput& input, FrameVertices& frame,
+  // Whether frames `a` and `b` morph `chunk` alike and take its normals the same way, so that
+  // one pass skins both.
+  bool same_vertices(const Chunk& chunk, const FrameInput& a, const FrameInput& b) const;
+  // Skins one chunk for `count` consecutive frames (1, or 2 when same_vertices holds): inputs[f]
+  // into frames[f].
+  void skin_chunk(const Chunk& chunk, const FrameInput* inputs, FrameVertices* frames, int count,
                   MorphScratch& scratch) const;
 };
 

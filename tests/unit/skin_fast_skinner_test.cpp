@@ -158,6 +158,48 @@ TEST(FastSkinner, AMeshWithoutNormalsGetsZeroNormals) {
   EXPECT_LE(compare(scene, poses[0], out[0]).position, 1e-6);
 }
 
+// Two consecutive frames that morph alike are skinned in one pass (their shared inputs read once);
+// the rest one at a time. Either way each frame must be what skinning it alone gives, bit for
+// bit, and the reference's within 1e-6: a pass that mixed up the frames' palettes or outputs, or
+// paired frames whose morph weights differ, fails here. The poses: 0 and 1 morph differently
+// (not paired), 2 and 3 alike (paired, morphed), 4 and 5 not at all (paired), 6 alone at the end.
+TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAlone) {
+  const Scene scene = morph_skin_scene();
+  std::vector<Pose> poses;
+  for (double t : {0.1, 0.3, 0.4, 0.6, 0.7, 0.8, 0.9})
+    poses.push_back(sample_clip(scene, scene.clips[0], t));
+  auto morph_weights = [](Pose& pose) -> std::vector<double>& {
+    for (NodePose& node : pose)
+      if (!node.weights.empty()) return node.weights;
+    throw std::logic_error("no morph weights in the pose");
+  };
+  morph_weights(poses[3]) = morph_weights(poses[2]);
+  for (int f : {4, 5})
+    for (double& w : morph_weights(poses[f])) w = 0.0;
+  ASSERT_NE(morph_weights(poses[0]), morph_weights(poses[1]));
+  ThreadPool pool(2);
+  for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
+    SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
+    FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
+    std::vector<FrameVertices> together, alone;
+    skinner.start(poses, together);
+    skinner.wait();
+    ASSERT_EQ(together.size(), poses.size());
+    for (size_t f = 0; f < poses.size(); ++f) {
+      SCOPED_TRACE(fmt::format("frame {}", f));
+      skinner.start({poses[f]}, alone);
+      skinner.wait();
+      EXPECT_EQ(together[f].positions, alone[0].positions);
+      EXPECT_EQ(together[f].normals, alone[0].normals);
+      const Agreement a = compare(scene, poses[f], together[f]);
+      EXPECT_LE(a.position, 1e-6);
+      if (normals) {
+        EXPECT_LE(a.normal, 1e-5);
+      }
+    }
+  }
+}
+
 // A render loads the image codec on another thread while its camera pass skins every frame, and
 // that dlopen() holds the dynamic loader's lock for 0.3-0.5 s. The skinner must not need the
 // lock: the first use of a thread_local vector (the morphed positions once were) registers its
