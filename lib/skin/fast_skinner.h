@@ -9,7 +9,8 @@
 // the blended skin matrix transforms the normal too) are blended with 16-float fused
 // multiply-adds, which GCC vectorizes
 // (two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline and picked
-// at run time: CpuKernel); vertex chunks and frames are spread over a thread pool.
+// at run time: CpuKernel); vertex chunks and runs of frames are spread over a thread pool, and
+// two consecutive frames that morph alike share one pass over a chunk's inputs.
 #pragma once
 
 #include <cstdint>
