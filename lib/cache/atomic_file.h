@@ -34,6 +34,7 @@ class AtomicFile {
   std::filesystem::path path_, temp_;
   int fd_ = -1;
   bool committed_ = false;
+  size_t written_ = 0, handed_ = 0;  // bytes written; of those, handed to writeback
 };
 
 // The temporary name AtomicFile uses for `path` in process `pid`.

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "cache/atomic_file.h"
 #include "core/error.h"
@@ -53,6 +56,27 @@ TEST(AtomicFile, StaleTemporaryNamesAreParsedSafely) {
   EXPECT_EQ(remove_stale_temporaries(dir.path()), 1);
   EXPECT_TRUE(std::filesystem::exists(dir / ".a.skinbake-99999999999999999999.tmp"));
   EXPECT_FALSE(std::filesystem::exists(dir / ".frame.png.skinbake-999999999.tmp"));
+}
+
+// A file past the write-behind step (8 MB, handed to writeback while it is written) in uneven
+// pieces: nothing under the final name until commit(), then every byte in order.
+TEST(AtomicFile, AFileLargerThanTheWriteBehindStepReadsBackWhole) {
+  test::TempDir dir;
+  const std::filesystem::path path = dir / "big.pc2";
+  std::vector<unsigned char> bytes(20 * 1000 * 1000 + 7);
+  for (size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = static_cast<unsigned char>(i * 2654435761u >> 13);
+  {
+    AtomicFile file(path);
+    for (size_t at = 0; at < bytes.size(); at += 1000003)
+      file.write(bytes.data() + at, std::min<size_t>(1000003, bytes.size() - at));
+    EXPECT_FALSE(std::filesystem::exists(path));
+    file.commit();
+  }
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<unsigned char> read((std::istreambuf_iterator<char>(in)),
+                                        std::istreambuf_iterator<char>());
+  EXPECT_TRUE(read == bytes) << read.size() << " bytes read of " << bytes.size();
 }
 
 TEST(AtomicFile, OnlyThisHostsStaleTemporariesAreRemoved) {
