@@ -4,7 +4,8 @@
 // dimmer fill from the right and an ambient term; two-sided (back faces use the flipped normal).
 // u_shading: 0 lit, 1 normals (view-space normal as colour), 2 unlit (base colour only).
 // With SKINBAKE_PASSES (render --passes, after render.geom) the same fragment also writes the
-// pass targets (render/passes.h): world normal and depth, joint and mesh ids, uv.
+// pass targets (render/passes.h): world normal and depth, joint and mesh ids, uv. With
+// SKINBAKE_CENTRE_DRAW it writes only those and the distance (renderer.cpp, centre_draw_).
 in Varyings {
   vec3 view_position;
   vec3 view_normal;
@@ -100,6 +101,11 @@ vec3 srgb_to_linear(vec3 s) {
 void main() {
 #ifdef SKINBAKE_PASSES
   write_passes();
+#endif
+#ifdef SKINBAKE_CENTRE_DRAW  // the single-sampled draw beside an MSAA one: no colour target
+  out_depth = fs_in.depth;
+  out_color = vec4(0.0);
+  return;
 #endif
   vec4 base = u_map_weight ? vec4(srgb_to_linear(turbo_srgb(fs_in.color.r)), 1.0)
                            : u_base_color_factor * fs_in.color;

@@ -111,17 +111,20 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
   // Without MSAA one draw writes the colour, the eye distance and the passes. With it the
   // distance and the passes get a single-sampled draw of their own of the same skinned vertices
   // (centre_draw_): multisampled float targets cost llvmpipe per sample, and a resolve after,
-  // for values that must not be averaged anyway. Its program is the one a render without MSAA
-  // draws with, so neither depends on --msaa (tested byte for byte).
+  // for values that must not be averaged anyway. Its program computes them with the same code as
+  // a render without MSAA, so neither depends on --msaa (tested byte for byte), and stops there
+  // (SKINBAKE_CENTRE_DRAW): nothing reads its colour, and llvmpipe shades and samples the texture
+  // for an output no target takes (a tenth of the CPU time of a 512x512 render with every pass).
   centre_draw_ = samples_ > 1 && (settings.distance || passes);
   // The normal + depth target holds the distance as its fourth channel: no target of its own.
   distance_target_ = settings.distance && !pass_targets_[0];
-  auto make_program = [&](bool with_passes) {
+  auto make_program = [&](bool with_passes, bool centre) {
     // The joint pass alone needs the geometry stage (render.geom): the others leave it out.
     const bool joint = with_passes && settings.passes.joint;
     auto source = [&](const char* name) {
       std::string text = shader_source(name);
       if (joint) text = with_define(text, "SKINBAKE_JOINT_PASS");
+      if (centre) text = with_define(text, "SKINBAKE_CENTRE_DRAW");
       return with_passes ? with_define(text, "SKINBAKE_PASSES") : text;
     };
     const gl::Shader vertex =
@@ -141,8 +144,8 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
         gl::compile_shader(GL_GEOMETRY_SHADER, source("render.geom"), "render.geom");
     return gl::link_program({&vertex, &geometry, &fragment}, bind_attributes, "render");
   };
-  program_ = make_program(passes && !centre_draw_);
-  if (passes && centre_draw_) pass_program_ = make_program(true);
+  program_ = make_program(passes && !centre_draw_, false);
+  if (centre_draw_) centre_program_ = make_program(passes, true);
   vao_ = gl::make_vertex_array();
   const std::vector<std::vector<VertexJoints>> vertex_joints =
       settings.passes.joint ? pass_vertex_joints(scene) : std::vector<std::vector<VertexJoints>>{};
@@ -427,8 +430,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
     if (distance_target_) glClearBufferfv(GL_COLOR, 1, zeros);
     clear_pass_targets();
     glClear(GL_DEPTH_BUFFER_BIT);
-    draw_meshes(passes ? pass_program_ : program_, passes, view, view_projection, positions,
-                normals);
+    draw_meshes(centre_program_, passes, view, view_projection, positions, normals);
   }
 
   // Start the readback into this slot's pixel buffers; retrieve() waits for it, so the next

@@ -104,8 +104,9 @@ class Renderer {
   std::vector<MeshDraw> draws_;
   std::map<int, gl::Texture> textures_;  // by scene image index
   bool textures_loaded_ = false;
-  // program_ draws the colour (and without MSAA the passes); pass_program_ the passes alone.
-  gl::Program program_, pass_program_;
+  // program_ draws the colour (and without MSAA the distance and the passes); centre_program_
+  // the distance and the passes alone (centre_draw_).
+  gl::Program program_, centre_program_;
   gl::VertexArray vao_;
   gl::Framebuffer msaa_fbo_, resolve_fbo_;
   gl::Renderbuffer msaa_color_, msaa_depth_, resolve_color_, resolve_distance_, resolve_depth_;

@@ -224,8 +224,9 @@ TEST(CliPasses, EachPassAloneEqualsItsFileFromTheFullSet) {
 }
 
 TEST(CliPasses, PassesAreTheSameAtEveryMsaaSetting) {
-  // With MSAA the passes are a single-sampled draw of their own (renderer.cpp), with the program
-  // a render without MSAA draws: every pass file equals the --msaa 1 one byte for byte, while the
+  // With MSAA the passes are a single-sampled draw of their own (renderer.cpp), whose program
+  // computes them with the code a render without MSAA runs and stops there (no colour): every
+  // pass file equals the --msaa 1 one byte for byte, while the
   // colour frames differ (MSAA did apply). Passes taken from one of several samples, as before,
   // differed in every file of this render.
   test::TempDir dir;
