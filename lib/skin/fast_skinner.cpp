@@ -109,6 +109,15 @@ inline __attribute__((always_inline)) Float8 load8(const float* p) {
   return v;
 }
 
+// v * w, rounded before anything adds to it: a blend's first term, so that the multiply-add of
+// the next one is the only contraction GCC can make. Left free, it fused the first product in
+// some instances of skin_span and the second in others, and a frame skinned in a pair differed in
+// the last bit from the same frame skinned alone, so that a frame's vertices depended on the
+// frame range (CesiumMan, the tube: hundreds of vertices a frame).
+inline __attribute__((always_inline)) Float8 scaled(const Float8& v, float w) {
+  return __builtin_assoc_barrier(v * w);
+}
+
 // c0 * a + c1 * b + c2 * c + c3 for the columns in (lo = c0 c1, hi = c2 c3) and `abc` as
 // (a, b, c) in lanes 0-2: two multiplies and two halvings instead of lane extractions.
 inline __attribute__((always_inline)) Float8 spread_ab(const Float8& abc) {
@@ -201,10 +210,12 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
         const float* first = palette[f] + entries[0];
         // One influence: its normalized weight is exactly 1 (w / w), so the entry is the matrix.
         m_lo[f] = load8(first), m_hi[f] = load8(first + 8);
-        if constexpr (K > 1) m_lo[f] *= weights[0], m_hi[f] *= weights[0];
+        if constexpr (K > 1)
+          m_lo[f] = scaled(m_lo[f], weights[0]), m_hi[f] = scaled(m_hi[f], weights[0]);
         if constexpr (kNormals == kOwnMatrix) {
           nm_lo[f] = load8(first + 16), nm_hi[f] = load8(first + 24);
-          if constexpr (K > 1) nm_lo[f] *= weights[0], nm_hi[f] *= weights[0];
+          if constexpr (K > 1)
+            nm_lo[f] = scaled(nm_lo[f], weights[0]), nm_hi[f] = scaled(nm_hi[f], weights[0]);
         }
       }
       for (int k = 1; k < K; ++k) {

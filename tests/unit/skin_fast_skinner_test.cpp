@@ -10,6 +10,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -195,6 +196,49 @@ TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAlone) {
       EXPECT_LE(a.position, 1e-6);
       if (normals) {
         EXPECT_LE(a.normal, 1e-5);
+      }
+    }
+  }
+}
+
+// The same on meshes of thousands of vertices with four influences: the project's tube, and three
+// shared assets when present. The tiny rig above cannot tell a pass that fuses another product
+// into its multiply-adds; on CesiumMan and Fox, frames skinned in pairs differed from the same
+// frames skinned alone in the last bit of hundreds of vertices until the blend's first product
+// was rounded on its own (fast_skinner.cpp, scaled()). A frame's bytes must not depend on its
+// neighbours: a bake split into shards must merge into the unsplit bake.
+TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAloneOnRealMeshes) {
+  std::vector<std::filesystem::path> files{test::source_dir() / "examples/tube/tube.gltf"};
+  if (test::have_shared_assets())
+    for (const char* name :
+         {"gltf/CesiumMan/CesiumMan.gltf", "gltf/Fox/Fox.glb", "gltf/BrainStem/BrainStem.glb"})
+      files.push_back(test::shared_assets() / name);
+  ThreadPool pool(2);
+  for (const std::filesystem::path& file : files) {
+    SCOPED_TRACE(file.string());
+    Diagnostics diagnostics;
+    const Scene scene = load_scene(file.string(), diagnostics);
+    ASSERT_FALSE(scene.clips.empty());
+    std::vector<Pose> poses;
+    for (int f = 0; f < 5; ++f)
+      poses.push_back(sample_clip(scene, scene.clips[0], 0.13 + 0.21 * f));
+    for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
+      SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
+      FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
+      std::vector<FrameVertices> together, alone;
+      skinner.start(poses, together);
+      skinner.wait();
+      for (size_t f = 0; f < poses.size(); ++f) {
+        skinner.start({poses[f]}, alone);
+        skinner.wait();
+        ASSERT_EQ(together[f].positions.size(), alone[0].positions.size());
+        size_t positions = 0, normals_differing = 0;
+        for (size_t v = 0; v < alone[0].positions.size(); ++v)
+          positions += together[f].positions[v] != alone[0].positions[v];
+        for (size_t v = 0; v < alone[0].normals.size(); ++v)
+          normals_differing += together[f].normals[v] != alone[0].normals[v];
+        EXPECT_EQ(positions, 0u) << "positions differing in frame " << f;
+        EXPECT_EQ(normals_differing, 0u) << "normals differing in frame " << f;
       }
     }
   }
