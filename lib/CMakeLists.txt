@@ -74,6 +74,7 @@ add_library(skinbake_lib STATIC
   render/camera.cpp
   render/camera_rig.cpp
   render/renderer.cpp
+  render/screen_rect.cpp
   render/texture_mipmaps.cpp
   render/weight_colors.cpp
   render/annotations.cpp

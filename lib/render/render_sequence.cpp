@@ -21,6 +21,7 @@
 #include "image/video_writer.h"
 #include "render/annotations.h"
 #include "render/contact_sheet.h"
+#include "render/screen_rect.h"
 #include "skin/fast_skinner.h"
 
 namespace skinbake {
@@ -358,10 +359,13 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (passes.mesh) write_json(view.dir / "mesh_palette.json", mesh_palette(scene));
   }
   // Annotations: the keypoints and the epsilon are fixed for the run; each frame's 3D box comes
-  // from the fast CPU skinner (positions only), once for all views, not a second GPU pass.
+  // from the fast CPU skinner (positions only), once for all views, not a second GPU pass. With
+  // MSAA the same vertices give each view the rectangle its colour is resolved in (submit()).
   KeypointSet keypoints;
   std::unique_ptr<CocoWriter> coco;
-  std::unique_ptr<FastSkinner> box_skinner;
+  std::unique_ptr<FastSkinner> posed_skinner;
+  if (annotate || renderer.samples() > 1)
+    posed_skinner = std::make_unique<FastSkinner>(scene, all_meshes(scene), false, skinning_pool);
   const double epsilon = options.occlusion_epsilon >= 0 ? options.occlusion_epsilon
                                                         : 0.05 * glm::length(bounds.hi - bounds.lo);
   if (annotate) {
@@ -369,7 +373,6 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (!options.coco.empty())
       coco = std::make_unique<CocoWriter>(keypoints,
                                           std::filesystem::path(scene.source).stem().string());
-    box_skinner = std::make_unique<FastSkinner>(scene, all_meshes(scene), false, skinning_pool);
     if (options.annotations)
       for (const View& view : views) std::filesystem::create_directories(view.dir / "annotations");
   }
@@ -381,31 +384,40 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   if (!options.video.empty())
     video = std::make_unique<VideoWriter>(options.video, settings.width, settings.height, range.fps,
                                           options.crf);
-  std::deque<Pose> poses_in_flight;  // the poses of the frames submitted and not yet retrieved
+  // The frames submitted and not yet retrieved: their poses and skinned mesh's boxes.
+  std::deque<Pose> poses_in_flight;
+  std::deque<Bounds> boxes_in_flight;
+  std::vector<FrameVertices> posed;
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
     while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight) {
       poses_in_flight.push_back(pose_at(todo[submitted]));
       std::vector<Camera> cameras;
       for (const View& view : views) cameras.push_back(view.camera_at(todo[submitted]));
-      renderer.submit(poses_in_flight.back(), cameras);
-      if (second) second->submit(poses_in_flight.back(), cameras);  // the same pose and cameras
+      std::vector<PixelRect> drawn;
+      Bounds& box = boxes_in_flight.emplace_back();
+      if (posed_skinner) {
+        posed_skinner->start({poses_in_flight.back()}, posed);
+        posed_skinner->wait();
+        for (const glm::vec3& p : posed[0].positions) box.add(glm::dvec3(p));
+        if (renderer.samples() > 1)
+          for (const Camera& camera : cameras)
+            drawn.push_back(
+                screen_rect(posed[0].positions, camera, settings.width, settings.height));
+      }
+      renderer.submit(poses_in_flight.back(), cameras, drawn);
+      if (second) second->submit(poses_in_flight.back(), cameras, drawn);  // the same pose, views
       ++submitted;
     }
     const int frame = todo[done];
     const Pose pose = std::move(poses_in_flight.front());
     poses_in_flight.pop_front();
+    const Bounds box = boxes_in_flight.front();  // for the annotations of every view
+    boxes_in_flight.pop_front();
     std::vector<PassPlanes> planes;
     std::vector<Image> images = renderer.retrieve_views(passes.any() ? &planes : nullptr);
     std::vector<Image> second_images;
     if (second) second_images = second->retrieve_views();
-    Bounds box;  // the skinned mesh's, for the annotations of every view
-    if (annotate) {
-      std::vector<FrameVertices> posed;
-      box_skinner->start({pose}, posed);
-      box_skinner->wait();
-      for (const glm::vec3& p : posed[0].positions) box.add(glm::dvec3(p));
-    }
     for (size_t v = 0; v < views.size(); ++v) {
       const View& view = views[v];
       const nlohmann::json& entry = view.frames.at(frame);

@@ -298,18 +298,21 @@ Bounds Renderer::bounds(const Pose& pose) {
   return bounds;
 }
 
-void Renderer::submit(const Pose& pose, const std::vector<Camera>& cameras) {
+void Renderer::submit(const Pose& pose, const std::vector<Camera>& cameras,
+                      const std::vector<PixelRect>& drawn) {
   load_textures();
   if (in_flight_ == kFramesInFlight)
     throw std::logic_error("Renderer::submit with every readback in flight");
   if (cameras.empty() || static_cast<int>(cameras.size()) > views_)
     throw std::logic_error("Renderer::submit with more cameras than RenderSettings::views");
+  if (!drawn.empty() && drawn.size() != cameras.size())
+    throw std::logic_error("Renderer::submit with drawn rectangles not one per camera");
   skinner_.submit(pose);
   ++skinning_passes_;
   const GpuSkinner::Output skinned = skinner_.oldest_output();
   for (size_t c = 0; c < cameras.size(); ++c)
     draw_view(cameras[c], skinned.positions, skinned.normals,
-              next_readback_ * views_ + static_cast<int>(c));
+              next_readback_ * views_ + static_cast<int>(c), drawn.empty() ? nullptr : &drawn[c]);
   skinner_.discard();
   cameras_in_slot_[next_readback_] = static_cast<int>(cameras.size());
   done_[next_readback_].insert();
@@ -389,7 +392,8 @@ void Renderer::draw_meshes(const gl::Program& program, bool passes, const glm::m
   glBindVertexArray(0);
 }
 
-void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot_index) {
+void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot_index,
+                         const PixelRect* drawn) {
   const bool passes = settings_.passes.any();
   const bool passes_with_colour = passes && !centre_draw_;
   const int w = settings_.width, h = settings_.height;
@@ -423,7 +427,14 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   if (samples_ > 1) {  // resolve the colour
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_.id());
-    glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    // llvmpipe resolves with a full-screen shader pass: 17 ms of a 1024x1024 frame at MSAA 4,
+    // most of it over background. Outside `drawn` every sample holds the clear colour, whose
+    // mean is itself in half floats too, so a clear there gives the resolve's bytes.
+    const PixelRect r = drawn ? *drawn : PixelRect{0, 0, w, h};
+    if (r != PixelRect{0, 0, w, h}) glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
+    if (!r.empty())
+      glBlitFramebuffer(r.x, r.y, r.x + r.width, r.y + r.height, r.x, r.y, r.x + r.width,
+                        r.y + r.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   if (centre_draw_) {  // the distance and the passes at pixel centres, as without MSAA
     glBindFramebuffer(GL_FRAMEBUFFER, centre_fbo_.id());

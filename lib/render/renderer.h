@@ -15,6 +15,7 @@
 #include "image/image.h"
 #include "render/camera.h"
 #include "render/passes.h"
+#include "render/screen_rect.h"
 #include "skin/gpu_skinner.h"
 
 namespace skinbake {
@@ -59,8 +60,11 @@ class Renderer {
 
   // Skins the scene once at `pose`, draws it seen by each of `cameras` (at most
   // RenderSettings::views) and starts reading the images back into pixel buffer objects; at most
-  // kFramesInFlight frames may be queued before retrieve().
-  void submit(const Pose& pose, const std::vector<Camera>& cameras);
+  // kFramesInFlight frames may be queued before retrieve(). `drawn`, when given, holds per camera
+  // the rectangle outside which its image is background (screen_rect.h): with MSAA the colour is
+  // resolved there only and cleared elsewhere, which gives the same bytes for less work.
+  void submit(const Pose& pose, const std::vector<Camera>& cameras,
+              const std::vector<PixelRect>& drawn = {});
   void submit(const Pose& pose, const Camera& camera) { submit(pose, std::vector{camera}); }
   // Waits for the oldest queued frame and returns its images, one per camera; depth holds
   // eye-space distance (0 where nothing was drawn), or is empty without RenderSettings::distance.
@@ -90,7 +94,8 @@ class Renderer {
     gl::Buffer joint_ids, joint_weights;  // passes: VertexJoints, skinned meshes only
     std::uint32_t rigid_joint = 0;        // passes: the id of a rigid mesh's node
   };
-  void draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot);
+  void draw_view(const Camera& camera, GLuint positions, GLuint normals, int slot,
+                 const PixelRect* drawn);
   // Every mesh with `program` into the bound framebuffer; `passes`: the program writes the
   // pass targets too (SKINBAKE_PASSES).
   void draw_meshes(const gl::Program& program, bool passes, const glm::mat4& view,
