@@ -359,13 +359,12 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (passes.mesh) write_json(view.dir / "mesh_palette.json", mesh_palette(scene));
   }
   // Annotations: the keypoints and the epsilon are fixed for the run; each frame's 3D box comes
-  // from the fast CPU skinner (positions only), once for all views, not a second GPU pass. With
-  // MSAA the same vertices give each view the rectangle its colour is resolved in (submit()).
+  // from the fast CPU skinner (positions only), once for all views, not a second GPU pass. The
+  // same vertices give each view the rectangle outside which it is background, which the
+  // renderer neither resolves nor reads back (submit()).
   KeypointSet keypoints;
   std::unique_ptr<CocoWriter> coco;
-  std::unique_ptr<FastSkinner> posed_skinner;
-  if (annotate || renderer.samples() > 1)
-    posed_skinner = std::make_unique<FastSkinner>(scene, all_meshes(scene), false, skinning_pool);
+  FastSkinner posed_skinner(scene, all_meshes(scene), false, skinning_pool);
   const double epsilon = options.occlusion_epsilon >= 0 ? options.occlusion_epsilon
                                                         : 0.05 * glm::length(bounds.hi - bounds.lo);
   if (annotate) {
@@ -396,15 +395,11 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
       for (const View& view : views) cameras.push_back(view.camera_at(todo[submitted]));
       std::vector<PixelRect> drawn;
       Bounds& box = boxes_in_flight.emplace_back();
-      if (posed_skinner) {
-        posed_skinner->start({poses_in_flight.back()}, posed);
-        posed_skinner->wait();
-        for (const glm::vec3& p : posed[0].positions) box.add(glm::dvec3(p));
-        if (renderer.samples() > 1)
-          for (const Camera& camera : cameras)
-            drawn.push_back(
-                screen_rect(posed[0].positions, camera, settings.width, settings.height));
-      }
+      posed_skinner.start({poses_in_flight.back()}, posed);
+      posed_skinner.wait();
+      for (const glm::vec3& p : posed[0].positions) box.add(glm::dvec3(p));
+      for (const Camera& camera : cameras)
+        drawn.push_back(screen_rect(posed[0].positions, camera, settings.width, settings.height));
       renderer.submit(poses_in_flight.back(), cameras, drawn);
       if (second) second->submit(poses_in_flight.back(), cameras, drawn);  // the same pose, views
       ++submitted;

@@ -244,6 +244,12 @@ Renderer::Renderer(const Scene& scene, const RenderSettings& settings, Diagnosti
     set_draw_buffers(distance_target_, targets, /*color=*/false);
     check_framebuffer("eye distance and render pass (R32F + RGBA32F + RG16UI + RG32F)");
   }
+  // What a background pixel reads back as (the clear colour through RGBA16F), for the pixels
+  // outside a frame's drawn rectangle, which are not read back (retrieve_views()).
+  glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo_.id());
+  glClearBufferfv(GL_COLOR, 0, glm::value_ptr(clear_color()));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, 1, 1, GL_RGBA, GL_FLOAT, background_read_.data());
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   readbacks_.resize(static_cast<size_t>(kFramesInFlight) * views_);
   auto pixel_buffer = [&](gl::Buffer& buffer, int bytes_per_pixel) {
@@ -415,22 +421,20 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);  // back faces are drawn, lit with the flipped normal
   if (samples_ > 1) glEnable(GL_MULTISAMPLE);
-  // Images carry associated alpha (image/image.h), which MSAA resolve gives anyway.
-  const glm::vec4 bg(glm::vec3(settings_.background) * settings_.background.a,
-                     settings_.background.a);
+  const glm::vec4 bg = clear_color();
   glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
   if (distance_target_ && !centre_draw_) glClearBufferfv(GL_COLOR, 1, zeros);
   if (passes_with_colour) clear_pass_targets();
   glClear(GL_DEPTH_BUFFER_BIT);
   draw_meshes(program_, passes_with_colour, view, view_projection, positions, normals);
 
+  const PixelRect r = drawn ? *drawn : PixelRect{0, 0, w, h};
   if (samples_ > 1) {  // resolve the colour
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_.id());
     // llvmpipe resolves with a full-screen shader pass: 17 ms of a 1024x1024 frame at MSAA 4,
     // most of it over background. Outside `drawn` every sample holds the clear colour, whose
     // mean is itself in half floats too, so a clear there gives the resolve's bytes.
-    const PixelRect r = drawn ? *drawn : PixelRect{0, 0, w, h};
     if (r != PixelRect{0, 0, w, h}) glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
     if (!r.empty())
       glBlitFramebuffer(r.x, r.y, r.x + r.width, r.y + r.height, r.x, r.y, r.x + r.width,
@@ -446,33 +450,45 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
 
   // Start the readback into this slot's pixel buffers; retrieve() waits for it, so the next
   // frame can be drawn meanwhile.
+  // Only the drawn rectangle is read, at its place in the full-frame buffers; retrieve_views()
+  // fills the rest with what a background pixel holds.
   Readback& slot = readbacks_[slot_index];
+  slot.read = r;
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  auto read = [&](GLuint fbo, GLenum attachment, GLuint buffer, GLenum format, GLenum type) {
+  glPixelStorei(GL_PACK_ROW_LENGTH, w);
+  auto read = [&](GLuint fbo, GLenum attachment, GLuint buffer, GLenum format, GLenum type,
+                  std::size_t pixel_bytes) {
+    if (r.empty()) return;
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     glReadBuffer(attachment);
     glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
-    glReadPixels(0, 0, w, h, format, type, nullptr);
+    const std::size_t offset = (static_cast<std::size_t>(r.y) * w + r.x) * pixel_bytes;
+    glReadPixels(r.x, r.y, r.width, r.height, format, type,
+                 reinterpret_cast<void*>(static_cast<std::uintptr_t>(offset)));
   };
-  read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT0, slot.color.id(), GL_RGBA, GL_FLOAT);
+  read(resolve_fbo_.id(), GL_COLOR_ATTACHMENT0, slot.color.id(), GL_RGBA, GL_FLOAT, 16);
   const GLuint centre = centre_draw_ ? centre_fbo_.id() : resolve_fbo_.id();
-  if (distance_target_) read(centre, GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT);
+  if (distance_target_) read(centre, GL_COLOR_ATTACHMENT1, slot.distance.id(), GL_RED, GL_FLOAT, 4);
   if (passes) {
-    if (targets[0]) read(centre, GL_COLOR_ATTACHMENT2, slot.normal_depth.id(), GL_RGBA, GL_FLOAT);
+    if (targets[0])
+      read(centre, GL_COLOR_ATTACHMENT2, slot.normal_depth.id(), GL_RGBA, GL_FLOAT, 16);
     if (targets[1])
-      read(centre, GL_COLOR_ATTACHMENT3, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT);
-    if (targets[2]) read(centre, GL_COLOR_ATTACHMENT4, slot.uv.id(), GL_RG, GL_FLOAT);
+      read(centre, GL_COLOR_ATTACHMENT3, slot.ids.id(), GL_RG_INTEGER, GL_UNSIGNED_SHORT, 4);
+    if (targets[2]) read(centre, GL_COLOR_ATTACHMENT4, slot.uv.id(), GL_RG, GL_FLOAT, 8);
   }
+  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);
 }
 
 namespace {
 
 // Maps a pixel buffer of `channels` values of T per pixel and copies, for each pixel in image
-// order (GL's rows run bottom to top), the channels [first, first + count) into `out`.
+// order (GL's rows run bottom to top), the channels [first, first + count) into `out`: those of
+// the pixels in `read`, which is all the buffer holds of this frame, and `fill` (count values,
+// or zeros when null) for the others.
 template <typename T>
 void copy_channels(GLuint buffer, int w, int h, int channels, int first, int count,
-                   std::vector<T>& out) {
+                   const PixelRect& read, const T* fill, std::vector<T>& out) {
   const size_t pixels = static_cast<size_t>(w) * h;
   glBindBuffer(GL_PIXEL_PACK_BUFFER, buffer);
   const auto* data = static_cast<const T*>(
@@ -480,15 +496,28 @@ void copy_channels(GLuint buffer, int w, int h, int channels, int first, int cou
                        static_cast<GLsizeiptr>(pixels * channels * sizeof(T)), GL_MAP_READ_BIT));
   if (!data) throw GlContextError("cannot map the pixel buffer for readback");
   out.resize(pixels * count);
+  const std::vector<T> zeros(static_cast<size_t>(count), T{});
+  if (!fill) fill = zeros.data();
+  auto fill_pixels = [&](T* to, int n) {
+    for (int x = 0; x < n; ++x) to = std::copy_n(fill, count, to);
+    return to;
+  };
   T* to = out.data();
   for (int y = 0; y < h; ++y) {
-    const T* from = data + static_cast<size_t>(h - 1 - y) * w * channels + first;
-    if (count == channels) {  // every channel: the whole row at once
-      to = std::copy_n(from, static_cast<size_t>(w) * channels, to);
+    const int gl_row = h - 1 - y;
+    if (gl_row < read.y || gl_row >= read.y + read.height || read.empty()) {
+      to = fill_pixels(to, w);
       continue;
     }
-    for (int x = 0; x < w; ++x, from += channels)
-      for (int c = 0; c < count; ++c) *to++ = from[c];
+    to = fill_pixels(to, read.x);
+    const T* from = data + (static_cast<size_t>(gl_row) * w + read.x) * channels + first;
+    if (count == channels) {  // every channel: the row's pixels at once
+      to = std::copy_n(from, static_cast<size_t>(read.width) * channels, to);
+    } else {
+      for (int x = 0; x < read.width; ++x, from += channels)
+        for (int c = 0; c < count; ++c) *to++ = from[c];
+    }
+    to = fill_pixels(to, w - read.x - read.width);
   }
   glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
 }
@@ -507,21 +536,24 @@ std::vector<Image> Renderer::retrieve_views(std::vector<PassPlanes>* passes) {
     Image& image = images.emplace_back();
     image.width = w;
     image.height = h;
-    copy_channels(slot.color.id(), w, h, 4, 0, 4, image.rgba);
+    const PixelRect& r = slot.read;
+    copy_channels(slot.color.id(), w, h, 4, 0, 4, r, background_read_.data(), image.rgba);
+    const float* none = nullptr;  // the distance and the passes are 0 on the background
     if (distance_target_)
-      copy_channels(slot.distance.id(), w, h, 1, 0, 1, image.depth);
+      copy_channels(slot.distance.id(), w, h, 1, 0, 1, r, none, image.depth);
     else if (settings_.distance)  // the same value as the depth pass (render.frag)
-      copy_channels(slot.normal_depth.id(), w, h, 4, 3, 1, image.depth);
+      copy_channels(slot.normal_depth.id(), w, h, 4, 3, 1, r, none, image.depth);
     if (passes && settings_.passes.any()) {  // straight from the pixel buffers into the planes
       const PassSet& set = settings_.passes;
       PassPlanes& planes = passes->emplace_back();
       planes.width = w;
       planes.height = h;
-      if (set.normal) copy_channels(slot.normal_depth.id(), w, h, 4, 0, 3, planes.normal);
-      if (set.depth) copy_channels(slot.normal_depth.id(), w, h, 4, 3, 1, planes.depth);
-      if (set.joint) copy_channels(slot.ids.id(), w, h, 2, 0, 1, planes.joint);
-      if (set.mesh) copy_channels(slot.ids.id(), w, h, 2, 1, 1, planes.mesh);
-      if (set.uv) copy_channels(slot.uv.id(), w, h, 2, 0, 2, planes.uv);
+      const std::uint16_t* no_id = nullptr;
+      if (set.normal) copy_channels(slot.normal_depth.id(), w, h, 4, 0, 3, r, none, planes.normal);
+      if (set.depth) copy_channels(slot.normal_depth.id(), w, h, 4, 3, 1, r, none, planes.depth);
+      if (set.joint) copy_channels(slot.ids.id(), w, h, 2, 0, 1, r, no_id, planes.joint);
+      if (set.mesh) copy_channels(slot.ids.id(), w, h, 2, 1, 1, r, no_id, planes.mesh);
+      if (set.uv) copy_channels(slot.uv.id(), w, h, 2, 0, 2, r, none, planes.uv);
     }
   }
   glBindBuffer(GL_PIXEL_PACK_BUFFER, 0);

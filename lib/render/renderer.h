@@ -127,7 +127,14 @@ class Renderer {
   struct Readback {
     gl::Buffer color, distance;        // pixel buffer objects
     gl::Buffer normal_depth, ids, uv;  // passes
+    PixelRect read;                    // the pixels read into them; the others are background
   };
+  // The background colour as cleared (associated alpha, image/image.h), and as a background
+  // pixel of the colour target reads back.
+  glm::vec4 clear_color() const {
+    return {glm::vec3(settings_.background) * settings_.background.a, settings_.background.a};
+  }
+  std::array<float, 4> background_read_{};
   // kFramesInFlight frames of `views_` cameras each: readbacks_[frame slot * views_ + camera].
   std::vector<Readback> readbacks_;
   std::array<gl::Fence, kFramesInFlight> done_;

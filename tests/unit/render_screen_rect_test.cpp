@@ -1,15 +1,18 @@
-// The rectangle a draw can touch (render/screen_rect.h), and the renderer's use of it: with MSAA
-// the colour is resolved inside it only, and the image must be the full resolve's, bit for bit.
+// The rectangle a draw can touch (render/screen_rect.h), and the renderer's use of it: the colour
+// is resolved (MSAA) and every target read back inside it only, and a frame must be the one
+// drawn and read everywhere, bit for bit.
 #include "render/screen_rect.h"
 
 #include <memory>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "anim/sampler.h"
 #include "core/error.h"
 #include "gl/gl_context.h"
 #include "import/load_scene.h"
+#include "render/passes.h"
 #include "render/renderer.h"
 #include "skin/cpu_skinner.h"
 #include "support/test_paths.h"
@@ -54,10 +57,11 @@ std::vector<glm::vec3> posed_positions(const Scene& scene, const Pose& pose) {
   return positions;
 }
 
-// The tube at MSAA 4, resolved everywhere and resolved inside its rectangle only: the same
-// floats. A rectangle that cuts the tube must change the image, or the test would not see a
-// renderer that ignored it.
-TEST(ScreenRect, AResolveInsideTheRectangleEqualsTheFullResolve) {
+// The tube with every pass and the eye distance, at MSAA 1 and 4: drawn, resolved and read back
+// everywhere, and only inside its rectangle (the rest filled with the background): the same
+// floats and ids. A rectangle that cuts the tube must change the image, or the test would not
+// see a renderer that ignored it.
+TEST(ScreenRect, AFrameReadInsideItsRectangleEqualsTheFullFrame) {
   std::unique_ptr<GlContext> context;
   try {
     context = create_gl_context({});
@@ -67,32 +71,44 @@ TEST(ScreenRect, AResolveInsideTheRectangleEqualsTheFullResolve) {
   Diagnostics diagnostics;
   const Scene scene =
       load_scene((test::source_dir() / "examples/tube/tube.gltf").string(), diagnostics);
-  RenderSettings settings;
-  settings.width = 160, settings.height = 120, settings.msaa = 4;
-  settings.background = {0.3f, 0.2f, 0.1f, 1.0f};
-  Renderer renderer(scene, settings, diagnostics);
-  ASSERT_GT(renderer.samples(), 1);
   const Pose pose = sample_clip(scene, scene.clips.at(0), 0.4);
   Bounds bounds;
   const std::vector<glm::vec3> positions = posed_positions(scene, pose);
   for (const glm::vec3& p : positions) bounds.add(glm::dvec3(p));
   // Framed from the front, with room around: the rectangle is a part of the image.
   const Camera camera = frame_bounds(bounds, "front", 60.0, 160.0 / 120.0);
-  const PixelRect drawn = screen_rect(positions, camera, settings.width, settings.height);
+  const PixelRect drawn = screen_rect(positions, camera, 160, 120);
   ASSERT_FALSE(drawn.empty());
-  ASSERT_LT(drawn.width * drawn.height, settings.width * settings.height * 3 / 4);
+  ASSERT_LT(drawn.width * drawn.height, 160 * 120 * 3 / 4);
+  for (int msaa : {1, 4}) {
+    SCOPED_TRACE(fmt::format("msaa {}", msaa));
+    RenderSettings settings;
+    settings.width = 160, settings.height = 120, settings.msaa = msaa;
+    settings.background = {0.3f, 0.2f, 0.1f, 0.8f};
+    settings.passes = parse_passes("depth,normal,joint,mesh,uv");
+    Renderer renderer(scene, settings, diagnostics);
+    PassPlanes full_planes, inside_planes;
+    const Image full = renderer.render(pose, camera, &full_planes);
+    renderer.submit(pose, {camera}, {drawn});
+    const Image inside = renderer.retrieve(&inside_planes);
+    ASSERT_EQ(inside.rgba.size(), full.rgba.size());
+    EXPECT_TRUE(inside.rgba == full.rgba);
+    EXPECT_TRUE(inside.depth == full.depth);
+    EXPECT_FALSE(full.depth.empty());
+    EXPECT_TRUE(inside_planes.depth == full_planes.depth);
+    EXPECT_TRUE(inside_planes.normal == full_planes.normal);
+    EXPECT_TRUE(inside_planes.joint == full_planes.joint);
+    EXPECT_TRUE(inside_planes.mesh == full_planes.mesh);
+    EXPECT_TRUE(inside_planes.uv == full_planes.uv);
+    EXPECT_FALSE(full_planes.uv.empty());
 
-  const Image full = renderer.render(pose, camera);
-  renderer.submit(pose, {camera}, {drawn});
-  const Image inside = renderer.retrieve();
-  ASSERT_EQ(inside.rgba.size(), full.rgba.size());
-  EXPECT_TRUE(inside.rgba == full.rgba);
-  EXPECT_TRUE(inside.depth == full.depth);
-
-  PixelRect half = drawn;
-  half.width /= 2;
-  renderer.submit(pose, {camera}, {half});
-  EXPECT_FALSE(renderer.retrieve().rgba == full.rgba);
+    PixelRect half = drawn;
+    half.width /= 2;
+    renderer.submit(pose, {camera}, {half});
+    PassPlanes half_planes;
+    EXPECT_FALSE(renderer.retrieve(&half_planes).rgba == full.rgba);
+    EXPECT_FALSE(half_planes.mesh == full_planes.mesh);
+  }
 }
 
 }  // namespace
