@@ -159,6 +159,23 @@ TEST(FastSkinner, AMeshWithoutNormalsGetsZeroNormals) {
   EXPECT_LE(compare(scene, poses[0], out[0]).position, 1e-6);
 }
 
+// `poses` skinned in one start() (`together`), and each frame skinned alone (`alone[f]`).
+struct TogetherAndAlone {
+  std::vector<FrameVertices> together, alone;
+};
+TogetherAndAlone skin_together_and_alone(FastSkinner& skinner, const std::vector<Pose>& poses) {
+  TogetherAndAlone out;
+  skinner.start(poses, out.together);
+  skinner.wait();
+  for (const Pose& pose : poses) {
+    std::vector<FrameVertices> one;
+    skinner.start({pose}, one);
+    skinner.wait();
+    out.alone.push_back(std::move(one.at(0)));
+  }
+  return out;
+}
+
 // Two consecutive frames that morph alike are skinned in one pass (their shared inputs read once);
 // the rest one at a time. Either way each frame must be what skinning it alone gives, bit for
 // bit, and the reference's within 1e-6: a pass that mixed up the frames' palettes or outputs, or
@@ -182,16 +199,12 @@ TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAlone) {
   for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
     SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
     FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
-    std::vector<FrameVertices> together, alone;
-    skinner.start(poses, together);
-    skinner.wait();
+    const auto [together, alone] = skin_together_and_alone(skinner, poses);
     ASSERT_EQ(together.size(), poses.size());
     for (size_t f = 0; f < poses.size(); ++f) {
       SCOPED_TRACE(fmt::format("frame {}", f));
-      skinner.start({poses[f]}, alone);
-      skinner.wait();
-      EXPECT_EQ(together[f].positions, alone[0].positions);
-      EXPECT_EQ(together[f].normals, alone[0].normals);
+      EXPECT_EQ(together[f].positions, alone[f].positions);
+      EXPECT_EQ(together[f].normals, alone[f].normals);
       const Agreement a = compare(scene, poses[f], together[f]);
       EXPECT_LE(a.position, 1e-6);
       if (normals) {
@@ -225,18 +238,14 @@ TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAloneOnRealMeshes) {
     for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
       SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
       FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
-      std::vector<FrameVertices> together, alone;
-      skinner.start(poses, together);
-      skinner.wait();
+      const auto [together, alone] = skin_together_and_alone(skinner, poses);
       for (size_t f = 0; f < poses.size(); ++f) {
-        skinner.start({poses[f]}, alone);
-        skinner.wait();
-        ASSERT_EQ(together[f].positions.size(), alone[0].positions.size());
+        ASSERT_EQ(together[f].positions.size(), alone[f].positions.size());
         size_t positions = 0, normals_differing = 0;
-        for (size_t v = 0; v < alone[0].positions.size(); ++v)
-          positions += together[f].positions[v] != alone[0].positions[v];
-        for (size_t v = 0; v < alone[0].normals.size(); ++v)
-          normals_differing += together[f].normals[v] != alone[0].normals[v];
+        for (size_t v = 0; v < alone[f].positions.size(); ++v)
+          positions += together[f].positions[v] != alone[f].positions[v];
+        for (size_t v = 0; v < alone[f].normals.size(); ++v)
+          normals_differing += together[f].normals[v] != alone[f].normals[v];
         EXPECT_EQ(positions, 0u) << "positions differing in frame " << f;
         EXPECT_EQ(normals_differing, 0u) << "normals differing in frame " << f;
       }
