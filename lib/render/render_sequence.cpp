@@ -22,6 +22,7 @@
 #include "render/annotations.h"
 #include "render/contact_sheet.h"
 #include "render/screen_rect.h"
+#include "skin/cpu_skinner.h"
 #include "skin/fast_skinner.h"
 
 namespace skinbake {
@@ -359,12 +360,28 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     if (passes.mesh) write_json(view.dir / "mesh_palette.json", mesh_palette(scene));
   }
   // Annotations: the keypoints and the epsilon are fixed for the run; each frame's 3D box comes
-  // from the fast CPU skinner (positions only), once for all views, not a second GPU pass. The
-  // same vertices give each view the rectangle outside which it is background, which the
-  // renderer neither resolves nor reads back (submit()).
+  // from the CPU-skinned vertices, once for all views, not a second GPU pass. The same vertices
+  // give each view the rectangle outside which it is background, which the renderer neither
+  // resolves nor reads back (submit()): so they must be those of the run's skinning method, the
+  // fast CPU skinner's for linear blending and the reference's for dual quaternions, which the
+  // fast one does not do (from linear blending, the rectangle cut away what dual quaternions
+  // keep of a twisted joint).
   KeypointSet keypoints;
   std::unique_ptr<CocoWriter> coco;
   FastSkinner posed_skinner(scene, all_meshes(scene), false, skinning_pool);
+  std::vector<FrameVertices> posed;
+  auto posed_vertices = [&](const Pose& pose) -> const std::vector<glm::vec3>& {
+    if (settings.skinning == SkinningMethod::kLinear) {
+      posed_skinner.start({pose}, posed);
+      posed_skinner.wait();
+    } else {
+      posed.assign(1, FrameVertices{});
+      for (const SkinnedVertices& mesh : cpu_pose_meshes(scene, pose, settings.skinning))
+        posed[0].positions.insert(posed[0].positions.end(), mesh.positions.begin(),
+                                  mesh.positions.end());
+    }
+    return posed[0].positions;
+  };
   const double epsilon = options.occlusion_epsilon >= 0 ? options.occlusion_epsilon
                                                         : 0.05 * glm::length(bounds.hi - bounds.lo);
   if (annotate) {
@@ -386,7 +403,6 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   // The frames submitted and not yet retrieved: their poses and skinned mesh's boxes.
   std::deque<Pose> poses_in_flight;
   std::deque<Bounds> boxes_in_flight;
-  std::vector<FrameVertices> posed;
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
     while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight) {
@@ -395,11 +411,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
       for (const View& view : views) cameras.push_back(view.camera_at(todo[submitted]));
       std::vector<PixelRect> drawn;
       Bounds& box = boxes_in_flight.emplace_back();
-      posed_skinner.start({poses_in_flight.back()}, posed);
-      posed_skinner.wait();
-      for (const glm::vec3& p : posed[0].positions) box.add(glm::dvec3(p));
+      const std::vector<glm::vec3>& positions = posed_vertices(poses_in_flight.back());
+      for (const glm::vec3& p : positions) box.add(glm::dvec3(p));
       for (const Camera& camera : cameras)
-        drawn.push_back(screen_rect(posed[0].positions, camera, settings.width, settings.height));
+        drawn.push_back(screen_rect(positions, camera, settings.width, settings.height));
       renderer.submit(poses_in_flight.back(), cameras, drawn);
       if (second) second->submit(poses_in_flight.back(), cameras, drawn);  // the same pose, views
       ++submitted;

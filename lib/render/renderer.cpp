@@ -433,9 +433,7 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_.id());
     // llvmpipe resolves with a full-screen shader pass: 17 ms of a 1024x1024 frame at MSAA 4,
-    // most of it over background. Outside `drawn` every sample holds the clear colour, whose
-    // mean is itself in half floats too, so a clear there gives the resolve's bytes.
-    if (r != PixelRect{0, 0, w, h}) glClearBufferfv(GL_COLOR, 0, glm::value_ptr(bg));
+    // most of it over background. Outside `drawn` nothing is resolved, nor read back.
     if (!r.empty())
       glBlitFramebuffer(r.x, r.y, r.x + r.width, r.y + r.height, r.x, r.y, r.x + r.width,
                         r.y + r.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);

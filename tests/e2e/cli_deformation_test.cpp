@@ -1,5 +1,7 @@
 // Morph targets, dual-quaternion skinning and `info`'s morph listing through the real binary:
 // caches read back and compared with values computed by hand or with the CPU reference.
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -10,10 +12,12 @@
 #include "anim/sampler.h"
 #include "import/load_scene.h"
 #include "skin/cpu_skinner.h"
+#include "support/image_read.h"
 #include "support/morph_assets.h"
 #include "support/run_command.h"
 #include "support/temp_dir.h"
 #include "support/test_paths.h"
+#include "support/weights_rig.h"
 
 namespace skinbake {
 namespace {
@@ -161,6 +165,47 @@ TEST(CliSkinning, DualQuaternionBakeMatchesTheReferenceAndIsRecorded) {
                                     "--frames", "0", "--skinning", "dq", "--quiet"});
   ASSERT_EQ(render.exit_code, 0) << render.err;
   EXPECT_EQ(nlohmann::json::parse(test::read_file(dir / "dq/manifest.json"))["skinning"], "dq");
+}
+
+// A flat ribbon along x whose right half is twisted 170 degrees about x at rest, the middle
+// blending both joints: linear blending collapses the middle onto the axis, dual quaternions
+// keep its width, turned 85 degrees, so that seen from the front only dual quaternions draw
+// above the axis. The render must draw what its own skinning method gives, everywhere: the
+// rectangle outside which a frame is background (render/screen_rect.h) once came from linearly
+// blended vertices whatever --skinning said, and cut that part away.
+TEST(CliSkinning, DualQuaternionRenderDrawsWhatLinearBlendingCollapses) {
+  test::TempDir dir;
+  std::vector<glm::vec3> positions;
+  std::vector<glm::u8vec4> joints;
+  std::vector<glm::vec4> weights;
+  std::vector<std::uint32_t> indices;
+  for (int column = 0; column <= 8; ++column) {
+    const float x = -2.0f + 0.5f * static_cast<float>(column);
+    const float w = std::clamp((x + 1.0f) / 2.0f, 0.0f, 1.0f);  // the child's weight
+    for (float z : {-1.0f, 1.0f}) {
+      positions.emplace_back(x, 0.0f, z);
+      joints.emplace_back(0, 1, 0, 0);
+      weights.emplace_back(1.0f - w, w, 0.0f, 0.0f);
+    }
+    if (column == 0) continue;
+    const auto a = static_cast<std::uint32_t>(2 * column - 2);
+    indices.insert(indices.end(), {a, a + 1, a + 2, a + 1, a + 3, a + 2});
+  }
+  const double half = glm::radians(85.0);
+  const std::string ribbon =
+      test::write_two_joint_mesh(dir / "ribbon.gltf", "ribbon", positions, joints, weights, indices,
+                                 {std::sin(half), 0.0, 0.0, std::cos(half)});
+  auto alpha_above_axis = [&](const char* method) {
+    const std::filesystem::path out = dir / method;
+    const auto r =
+        run_skinbake({"render", ribbon, out.string(), "--size", "64x64", "--camera", "front",
+                      "--background", "transparent", "--skinning", method, "--quiet"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const glm::ivec2 p = test::manifest_pixel(out, 64, 64, {0.0, 0.6, 0.0});
+    return test::read_image(out / "frame_0000.png").at(p.x, p.y, 3);
+  };
+  EXPECT_GT(alpha_above_axis("dq"), 0.5f);
+  EXPECT_EQ(alpha_above_axis("linear"), 0.0f);
 }
 
 }  // namespace

@@ -12,10 +12,12 @@ std::string write_two_joint_mesh(const std::filesystem::path& path, const std::s
                                  const std::vector<glm::vec3>& positions,
                                  const std::vector<glm::u8vec4>& joints,
                                  const std::vector<glm::vec4>& weights,
-                                 const std::vector<std::uint32_t>& indices) {
+                                 const std::vector<std::uint32_t>& indices,
+                                 const std::vector<double>& child_rotation) {
   authoring::GltfBuilder b;
   const int root = b.add_node("root");
   const int child = b.add_node("child", root);
+  b.model.nodes[child].rotation = child_rotation;
   tinygltf::Skin skin;
   skin.joints = {root, child};
   b.model.skins.push_back(skin);

@@ -17,12 +17,15 @@ namespace skinbake::test {
 inline constexpr float kCentres[4] = {-3.0f, -1.0f, 1.0f, 3.0f};
 
 // Writes a glTF with joints "root" and "child" (its child) and one mesh node `name` skinned to
-// them, with these per-vertex attributes and triangles. Returns the path.
+// them, with these per-vertex attributes and triangles. Returns the path. `child_rotation`
+// (x, y, z, w), when given, turns the child at rest while its bind pose stays unrotated (identity
+// inverse bind matrices), so the rest pose is already deformed.
 std::string write_two_joint_mesh(const std::filesystem::path& path, const std::string& name,
                                  const std::vector<glm::vec3>& positions,
                                  const std::vector<glm::u8vec4>& joints,
                                  const std::vector<glm::vec4>& weights,
-                                 const std::vector<std::uint32_t>& indices);
+                                 const std::vector<std::uint32_t>& indices,
+                                 const std::vector<double>& child_rotation = {});
 
 // The four-triangle rig above, as mesh "triangles".
 std::string write_rig(const std::filesystem::path& path);
