@@ -328,6 +328,19 @@ void Renderer::submit(const Pose& pose, const std::vector<Camera>& cameras,
   ++in_flight_;
 }
 
+void Renderer::confine(const std::vector<PixelRect>& areas) {
+  if (in_flight_ != 0) throw std::logic_error("Renderer::confine with frames in flight");
+  areas_ = areas;
+  if (samples_ == 1) return;  // the draw goes to the full-size resolve targets
+  int w = 1, h = 1;
+  for (const PixelRect& area : areas) w = std::max(w, area.width), h = std::max(h, area.height);
+  if (static_cast<int>(areas.size()) < views_) w = settings_.width, h = settings_.height;
+  msaa_color_ = make_renderbuffer(samples_, GL_RGBA16F, w, h);
+  msaa_depth_ = make_renderbuffer(samples_, GL_DEPTH_COMPONENT24, w, h);
+  msaa_fbo_ = make_framebuffer(msaa_color_.id(), 0, msaa_depth_.id());
+  SKINBAKE_GL_CHECK("confining the multisampled targets");
+}
+
 void Renderer::draw_meshes(const gl::Program& program, bool passes, const glm::mat4& view,
                            const glm::mat4& view_projection, GLuint positions, GLuint normals) {
   const GLuint id = program.id();
@@ -415,8 +428,17 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
     if (targets[2]) glClearBufferfv(GL_COLOR, 4, zeros);
   };
 
+  const PixelRect whole{0, 0, w, h};
+  const std::size_t view_index = static_cast<std::size_t>(slot_index % views_);
+  const PixelRect area = view_index < areas_.size() ? areas_[view_index] : whole;
+  const PixelRect r = intersection(drawn ? *drawn : whole, area);
   glBindFramebuffer(GL_FRAMEBUFFER, samples_ > 1 ? msaa_fbo_.id() : resolve_fbo_.id());
-  glViewport(0, 0, w, h);
+  // Multisampled, the area's corner is the targets' origin: the same projection, shifted by
+  // whole pixels (confine()).
+  if (samples_ > 1)
+    glViewport(-area.x, -area.y, w, h);
+  else
+    glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);  // back faces are drawn, lit with the flipped normal
@@ -428,18 +450,18 @@ void Renderer::draw_view(const Camera& camera, GLuint positions, GLuint normals,
   glClear(GL_DEPTH_BUFFER_BIT);
   draw_meshes(program_, passes_with_colour, view, view_projection, positions, normals);
 
-  const PixelRect r = drawn ? *drawn : PixelRect{0, 0, w, h};
   if (samples_ > 1) {  // resolve the colour
     glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_fbo_.id());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_fbo_.id());
     // llvmpipe resolves with a full-screen shader pass: 17 ms of a 1024x1024 frame at MSAA 4,
     // most of it over background. Outside `drawn` nothing is resolved, nor read back.
     if (!r.empty())
-      glBlitFramebuffer(r.x, r.y, r.x + r.width, r.y + r.height, r.x, r.y, r.x + r.width,
-                        r.y + r.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBlitFramebuffer(r.x - area.x, r.y - area.y, r.x - area.x + r.width, r.y - area.y + r.height,
+                        r.x, r.y, r.x + r.width, r.y + r.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
   if (centre_draw_) {  // the distance and the passes at pixel centres, as without MSAA
     glBindFramebuffer(GL_FRAMEBUFFER, centre_fbo_.id());
+    glViewport(0, 0, w, h);
     if (distance_target_) glClearBufferfv(GL_COLOR, 1, zeros);
     clear_pass_targets();
     glClear(GL_DEPTH_BUFFER_BIT);

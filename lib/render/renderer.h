@@ -66,6 +66,13 @@ class Renderer {
   void submit(const Pose& pose, const std::vector<Camera>& cameras,
               const std::vector<PixelRect>& drawn = {});
   void submit(const Pose& pose, const Camera& camera) { submit(pose, std::vector{camera}); }
+  // Confines every later submit() to `areas`, one per camera (GL window coordinates, inside the
+  // image; cameras past its end keep the whole image): each camera's `drawn` rectangles must lie
+  // in its area, outside which its images are background. With MSAA the multisampled targets
+  // shrink to the largest area and each camera draws at its own area's place in them, so that
+  // llvmpipe clears and bins that much of the image per frame instead of all of it. Nothing may
+  // be in flight.
+  void confine(const std::vector<PixelRect>& areas);
   // Waits for the oldest queued frame and returns its images, one per camera; depth holds
   // eye-space distance (0 where nothing was drawn), or is empty without RenderSettings::distance.
   // With passes, `passes` gets one PassPlanes per camera.
@@ -141,6 +148,7 @@ class Renderer {
   std::array<int, kFramesInFlight> cameras_in_slot_{};
   int next_readback_ = 0, in_flight_ = 0, skinning_passes_ = 0;
   std::vector<glm::vec3> scratch_positions_, scratch_normals_;
+  std::vector<PixelRect> areas_;  // confine()
 };
 
 }  // namespace skinbake

@@ -26,4 +26,9 @@ struct PixelRect {
 PixelRect screen_rect(const std::vector<glm::vec3>& positions, const Camera& camera, int width,
                       int height, int margin = 2);
 
+// The pixels in both; empty when they do not overlap.
+PixelRect intersection(const PixelRect& a, const PixelRect& b);
+// The smallest rectangle holding both; an empty one adds nothing.
+PixelRect bounding(const PixelRect& a, const PixelRect& b);
+
 }  // namespace skinbake

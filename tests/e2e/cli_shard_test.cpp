@@ -63,6 +63,26 @@ TEST(CliShard, RenderShardsMergeIntoExactlyTheSingleRun) {
   expect_same_files(dir / "sharded", dir / "single");  // every frame and manifest.json
 }
 
+// With MSAA the renderer draws into targets the size of the union of the frames' rectangles
+// (Renderer::confine), at that union's place: a shard must take the union over the whole
+// selection, or its frames come out shifted by whole pixels there, which rounds some vertices
+// differently (a union over its own frames changed 5 of CesiumMan's 10 frames).
+TEST(CliShard, MultisampledShardsOfAWalkMergeIntoExactlyTheSingleRun) {
+  SKIP_WITHOUT_SHARED_ASSETS();
+  test::TempDir dir;
+  const std::string cesium = (test::shared_assets() / "gltf/CesiumMan/CesiumMan.gltf").string();
+  for (const std::string shard : {"", "1/2", "0/2"}) {
+    std::vector<std::string> args = {
+        "render", cesium,    (dir / (shard.empty() ? "single" : "sharded")).string(),
+        "--size", "128x128", "--frames",
+        "0-9",    "--msaa",  "4"};
+    if (!shard.empty()) args.insert(args.end(), {"--shard", shard});
+    run_ok(args);
+  }
+  run_ok({"merge", (dir / "sharded").string(), (dir / "sharded").string()});
+  expect_same_files(dir / "sharded", dir / "single");
+}
+
 TEST(CliShard, AnimatedWeightsShardsMergeIntoTheSingleRun) {
   test::TempDir dir;
   for (const std::string shard : {"", "0/2", "1/2"}) {

@@ -3,6 +3,8 @@
 // drawn and read everywhere, bit for bit.
 #include "render/screen_rect.h"
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include <fmt/format.h>
@@ -48,6 +50,15 @@ TEST(ScreenRect, IsTheWholeImageWhenAPointIsBehindTheEye) {
   EXPECT_EQ(screen_rect({{0, 0, 0}, {0, 0, 6}}, front_camera(), 200, 100),
             (PixelRect{0, 0, 200, 100}));
   EXPECT_EQ(screen_rect({{0, 0, 5}}, front_camera(), 200, 100), (PixelRect{0, 0, 200, 100}));
+}
+
+TEST(ScreenRect, RectanglesIntersectAndBound) {
+  const PixelRect a{10, 20, 30, 40}, b{25, 5, 30, 20};
+  EXPECT_EQ(intersection(a, b), (PixelRect{25, 20, 15, 5}));
+  EXPECT_TRUE(intersection(a, PixelRect{40, 20, 5, 5}).empty());  // touching is not overlapping
+  EXPECT_EQ(bounding(a, b), (PixelRect{10, 5, 45, 55}));
+  EXPECT_EQ(bounding(PixelRect{}, b), b);
+  EXPECT_EQ(bounding(a, PixelRect{}), a);
 }
 
 std::vector<glm::vec3> posed_positions(const Scene& scene, const Pose& pose) {
@@ -109,6 +120,64 @@ TEST(ScreenRect, AFrameReadInsideItsRectangleEqualsTheFullFrame) {
     EXPECT_FALSE(renderer.retrieve(&half_planes).rgba == full.rgba);
     EXPECT_FALSE(half_planes.mesh == full_planes.mesh);
   }
+}
+
+// Renderer::confine: multisampled targets the size of an area around the drawn rectangle, drawn
+// at the area's place. At the image's corner the frame is bit for bit the unconfined one; moved
+// by whole pixels it is the same picture to within the rounding of the shifted vertices (a wrong
+// offset would move the tube); an area that cuts the tube leaves background there. The passes,
+// drawn single-sampled at full size, do not change.
+TEST(ScreenRect, AConfinedRendererDrawsTheSameFrame) {
+  std::unique_ptr<GlContext> context;
+  try {
+    context = create_gl_context({});
+  } catch (const Error& e) {
+    GTEST_SKIP() << "no GL context: " << e.what();
+  }
+  Diagnostics diagnostics;
+  const Scene scene =
+      load_scene((test::source_dir() / "examples/tube/tube.gltf").string(), diagnostics);
+  const Pose pose = sample_clip(scene, scene.clips.at(0), 0.4);
+  Bounds bounds;
+  const std::vector<glm::vec3> positions = posed_positions(scene, pose);
+  for (const glm::vec3& p : positions) bounds.add(glm::dvec3(p));
+  const Camera camera = frame_bounds(bounds, "front", 60.0, 160.0 / 120.0);
+  const PixelRect drawn = screen_rect(positions, camera, 160, 120);
+  ASSERT_GT(drawn.x, 8);
+  ASSERT_GT(drawn.y, 8);
+  RenderSettings settings;
+  settings.width = 160, settings.height = 120, settings.msaa = 4;
+  settings.background = {0.3f, 0.2f, 0.1f, 0.8f};
+  settings.passes = parse_passes("depth,normal,joint");
+  auto render_in = [&](const std::vector<PixelRect>& areas, PassPlanes& planes) {
+    Renderer renderer(scene, settings, diagnostics);
+    if (!areas.empty()) renderer.confine(areas);
+    renderer.submit(pose, {camera}, {drawn});
+    return renderer.retrieve(&planes);
+  };
+  PassPlanes full_planes, corner_planes, moved_planes, cut_planes;
+  const Image full = render_in({}, full_planes);
+  const Image corner =
+      render_in({{0, 0, drawn.x + drawn.width, drawn.y + drawn.height}}, corner_planes);
+  EXPECT_TRUE(corner.rgba == full.rgba);
+  const Image moved =
+      render_in({{drawn.x - 7, drawn.y - 5, drawn.width + 9, drawn.height + 6}}, moved_planes);
+  ASSERT_EQ(moved.rgba.size(), full.rgba.size());
+  std::size_t differing = 0;
+  float worst = 0;
+  for (std::size_t i = 0; i < full.rgba.size(); ++i) {
+    const float d = std::abs(moved.rgba[i] - full.rgba[i]);
+    worst = std::max(worst, d);
+    differing += d > 0;
+  }
+  EXPECT_LE(worst, 0.02f);
+  EXPECT_LE(differing, full.rgba.size() / 100);
+  EXPECT_TRUE(moved_planes.normal == full_planes.normal);
+  EXPECT_TRUE(moved_planes.joint == full_planes.joint);
+  EXPECT_TRUE(moved.depth == full.depth);
+  PixelRect half = drawn;
+  half.width /= 2;
+  EXPECT_FALSE(render_in({half}, cut_planes).rgba == full.rgba);
 }
 
 }  // namespace
