@@ -72,25 +72,38 @@ std::vector<glm::vec3> posed_positions(const Scene& scene, const Pose& pose) {
 // everywhere, and only inside its rectangle (the rest filled with the background): the same
 // floats and ids. A rectangle that cuts the tube must change the image, or the test would not
 // see a renderer that ignored it.
-TEST(ScreenRect, AFrameReadInsideItsRectangleEqualsTheFullFrame) {
-  std::unique_ptr<GlContext> context;
-  try {
-    context = create_gl_context({});
-  } catch (const Error& e) {
-    GTEST_SKIP() << "no GL context: " << e.what();
+// The tube at 0.4 s, framed from the front in a 160x120 image with room around, so that its
+// rectangle is a part of the image; skipped without a GL context.
+class TubeFrame : public testing::Test {
+ protected:
+  void SetUp() override {
+    try {
+      context_ = create_gl_context({});
+    } catch (const Error& e) {
+      GTEST_SKIP() << "no GL context: " << e.what();
+    }
+    scene = load_scene((test::source_dir() / "examples/tube/tube.gltf").string(), diagnostics);
+    pose = sample_clip(scene, scene.clips.at(0), 0.4);
+    Bounds bounds;
+    const std::vector<glm::vec3> positions = posed_positions(scene, pose);
+    for (const glm::vec3& p : positions) bounds.add(glm::dvec3(p));
+    camera = frame_bounds(bounds, "front", 60.0, 160.0 / 120.0);
+    drawn = screen_rect(positions, camera, 160, 120);
+    ASSERT_GT(drawn.x, 8);
+    ASSERT_GT(drawn.y, 8);
+    ASSERT_LT(drawn.width * drawn.height, 160 * 120 * 3 / 4);
   }
   Diagnostics diagnostics;
-  const Scene scene =
-      load_scene((test::source_dir() / "examples/tube/tube.gltf").string(), diagnostics);
-  const Pose pose = sample_clip(scene, scene.clips.at(0), 0.4);
-  Bounds bounds;
-  const std::vector<glm::vec3> positions = posed_positions(scene, pose);
-  for (const glm::vec3& p : positions) bounds.add(glm::dvec3(p));
-  // Framed from the front, with room around: the rectangle is a part of the image.
-  const Camera camera = frame_bounds(bounds, "front", 60.0, 160.0 / 120.0);
-  const PixelRect drawn = screen_rect(positions, camera, 160, 120);
-  ASSERT_FALSE(drawn.empty());
-  ASSERT_LT(drawn.width * drawn.height, 160 * 120 * 3 / 4);
+  Scene scene;
+  Pose pose;
+  Camera camera;
+  PixelRect drawn;
+
+ private:
+  std::unique_ptr<GlContext> context_;
+};
+
+TEST_F(TubeFrame, AFrameReadInsideItsRectangleEqualsTheFullFrame) {
   for (int msaa : {1, 4}) {
     SCOPED_TRACE(fmt::format("msaa {}", msaa));
     RenderSettings settings;
@@ -127,24 +140,7 @@ TEST(ScreenRect, AFrameReadInsideItsRectangleEqualsTheFullFrame) {
 // by whole pixels it is the same picture to within the rounding of the shifted vertices (a wrong
 // offset would move the tube); an area that cuts the tube leaves background there. The passes,
 // drawn single-sampled at full size, do not change.
-TEST(ScreenRect, AConfinedRendererDrawsTheSameFrame) {
-  std::unique_ptr<GlContext> context;
-  try {
-    context = create_gl_context({});
-  } catch (const Error& e) {
-    GTEST_SKIP() << "no GL context: " << e.what();
-  }
-  Diagnostics diagnostics;
-  const Scene scene =
-      load_scene((test::source_dir() / "examples/tube/tube.gltf").string(), diagnostics);
-  const Pose pose = sample_clip(scene, scene.clips.at(0), 0.4);
-  Bounds bounds;
-  const std::vector<glm::vec3> positions = posed_positions(scene, pose);
-  for (const glm::vec3& p : positions) bounds.add(glm::dvec3(p));
-  const Camera camera = frame_bounds(bounds, "front", 60.0, 160.0 / 120.0);
-  const PixelRect drawn = screen_rect(positions, camera, 160, 120);
-  ASSERT_GT(drawn.x, 8);
-  ASSERT_GT(drawn.y, 8);
+TEST_F(TubeFrame, AConfinedRendererDrawsTheSameFrame) {
   RenderSettings settings;
   settings.width = 160, settings.height = 120, settings.msaa = 4;
   settings.background = {0.3f, 0.2f, 0.1f, 0.8f};
