@@ -113,9 +113,15 @@ inline __attribute__((always_inline)) Float8 load8(const float* p) {
 // the next one is the only contraction GCC can make. Left free, it fused the first product in
 // some instances of skin_span and the second in others, and a frame skinned in a pair differed in
 // the last bit from the same frame skinned alone, so that a frame's vertices depended on the
-// frame range (CesiumMan, the tube: hundreds of vertices a frame).
+// frame range (CesiumMan, the tube: hundreds of vertices a frame). Clang 14 (the fuzz build's)
+// has no such builtin and needs none: it contracts within one expression only
+// (-ffp-contract=on), and this product is an expression of its own.
 inline __attribute__((always_inline)) Float8 scaled(const Float8& v, float w) {
+#if __has_builtin(__builtin_assoc_barrier)
   return __builtin_assoc_barrier(v * w);
+#else
+  return v * w;
+#endif
 }
 
 // c0 * a + c1 * b + c2 * c + c3 for the columns in (lo = c0 c1, hi = c2 c3) and `abc` as
