@@ -1,5 +1,6 @@
 #include "render/render_sequence.h"
 
+#include <algorithm>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -400,30 +401,31 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   if (!options.video.empty())
     video = std::make_unique<VideoWriter>(options.video, settings.width, settings.height, range.fps,
                                           options.crf);
-  // Each frame to draw's rectangles (one per view) and box, and each view's area, the union of
+  // Each frame to draw's cameras and rectangles (one per view) and box, and each view's area, the
+  // union of
   // its rectangles, to which the renderers confine their multisampled targets (a third of the
   // image for CesiumMan, whose full-size clears were a seventh of a 1024x1024 render's CPU time:
   // perf). The area spans every frame of the selection, not this process's only, so that a
   // shard, a resumed run and a one-camera run draw each frame at the same place as one process
   // drawing every frame and view, and give the same bytes (tested).
   struct Framed {
+    std::vector<Camera> cameras;
     std::vector<PixelRect> drawn;
     Bounds box;
   };
   std::map<int, Framed> framed;
   {
     std::vector<PixelRect> areas(views.size());
-    std::vector<char> to_draw(static_cast<std::size_t>(range.count()), 0);
-    for (int frame : todo) to_draw[static_cast<std::size_t>(frame - range.first)] = 1;
     for (int frame = range.first; frame <= range.last; ++frame) {
       const std::vector<glm::vec3>& positions = posed_vertices(pose_at(frame));
       Framed f;
       for (std::size_t v = 0; v < views.size(); ++v) {
+        f.cameras.push_back(views[v].camera_at(frame));
         f.drawn.push_back(
-            screen_rect(positions, views[v].camera_at(frame), settings.width, settings.height));
+            screen_rect(positions, f.cameras.back(), settings.width, settings.height));
         areas[v] = bounding(areas[v], f.drawn.back());
       }
-      if (!to_draw[static_cast<std::size_t>(frame - range.first)]) continue;
+      if (!std::binary_search(todo.begin(), todo.end(), frame)) continue;  // todo is ascending
       for (const glm::vec3& p : positions) f.box.add(glm::dvec3(p));
       framed.emplace(frame, std::move(f));
     }
@@ -434,13 +436,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
   size_t submitted = 0;
   for (size_t done = 0; done < todo.size(); ++done) {
     while (submitted < todo.size() && renderer.in_flight() < Renderer::kFramesInFlight) {
-      const int frame = todo[submitted];
-      poses_in_flight.push_back(pose_at(frame));
-      std::vector<Camera> cameras;
-      for (const View& view : views) cameras.push_back(view.camera_at(frame));
-      const std::vector<PixelRect>& drawn = framed.at(frame).drawn;
-      renderer.submit(poses_in_flight.back(), cameras, drawn);
-      if (second) second->submit(poses_in_flight.back(), cameras, drawn);  // the same pose, views
+      const Framed& f = framed.at(todo[submitted]);
+      poses_in_flight.push_back(pose_at(todo[submitted]));
+      renderer.submit(poses_in_flight.back(), f.cameras, f.drawn);
+      if (second) second->submit(poses_in_flight.back(), f.cameras, f.drawn);  // the same views
       ++submitted;
     }
     const int frame = todo[done];

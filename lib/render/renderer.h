@@ -61,8 +61,9 @@ class Renderer {
   // Skins the scene once at `pose`, draws it seen by each of `cameras` (at most
   // RenderSettings::views) and starts reading the images back into pixel buffer objects; at most
   // kFramesInFlight frames may be queued before retrieve(). `drawn`, when given, holds per camera
-  // the rectangle outside which its image is background (screen_rect.h): with MSAA the colour is
-  // resolved there only and cleared elsewhere, which gives the same bytes for less work.
+  // the rectangle outside which its image is background (screen_rect.h): the colour is resolved
+  // (MSAA) and every target read back there only, and retrieve fills the rest with what a
+  // background pixel reads back as, which gives the same bytes for less work.
   void submit(const Pose& pose, const std::vector<Camera>& cameras,
               const std::vector<PixelRect>& drawn = {});
   void submit(const Pose& pose, const Camera& camera) { submit(pose, std::vector{camera}); }

@@ -1,6 +1,7 @@
 // The part of an image a draw can touch: the pixel rectangle around the projections of the
 // skinned vertices, outside which a frame is background. The renderer resolves its multisampled
-// colour there only (renderer.h), since llvmpipe's resolve is a full-screen shader pass.
+// colour and reads its targets back there only (renderer.h), since llvmpipe's resolve is a
+// full-screen shader pass and its readback converts every pixel.
 #pragma once
 
 #include <vector>
