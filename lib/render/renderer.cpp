@@ -515,29 +515,32 @@ void copy_channels(GLuint buffer, int w, int h, int channels, int first, int cou
       glMapBufferRange(GL_PIXEL_PACK_BUFFER, 0,
                        static_cast<GLsizeiptr>(pixels * channels * sizeof(T)), GL_MAP_READ_BIT));
   if (!data) throw GlContextError("cannot map the pixel buffer for readback");
-  out.resize(pixels * count);
-  const std::vector<T> zeros(static_cast<size_t>(count), T{});
-  if (!fill) fill = zeros.data();
-  auto fill_pixels = [&](T* to, int n) {
-    for (int x = 0; x < n; ++x) to = std::copy_n(fill, count, to);
-    return to;
+  // Appended rather than sized and then overwritten: a frame's planes are fresh vectors, and
+  // zero-filling one first wrote each of its bytes twice (memset was 1.2 % of a 1024² render's
+  // CPU samples, on the thread that draws).
+  out.clear();
+  out.reserve(pixels * count);
+  std::vector<T> background_row(static_cast<size_t>(w) * count, T{});
+  if (fill)
+    for (int x = 0; x < w; ++x) std::copy_n(fill, count, background_row.begin() + x * count);
+  auto append_background = [&](int n) {
+    out.insert(out.end(), background_row.begin(), background_row.begin() + n * count);
   };
-  T* to = out.data();
   for (int y = 0; y < h; ++y) {
     const int gl_row = h - 1 - y;
     if (gl_row < read.y || gl_row >= read.y + read.height || read.empty()) {
-      to = fill_pixels(to, w);
+      append_background(w);
       continue;
     }
-    to = fill_pixels(to, read.x);
+    append_background(read.x);
     const T* from = data + (static_cast<size_t>(gl_row) * w + read.x) * channels + first;
     if (count == channels) {  // every channel: the row's pixels at once
-      to = std::copy_n(from, static_cast<size_t>(read.width) * channels, to);
+      out.insert(out.end(), from, from + static_cast<size_t>(read.width) * channels);
     } else {
       for (int x = 0; x < read.width; ++x, from += channels)
-        for (int c = 0; c < count; ++c) *to++ = from[c];
+        for (int c = 0; c < count; ++c) out.push_back(from[c]);
     }
-    to = fill_pixels(to, w - read.x - read.width);
+    append_background(w - read.x - read.width);
   }
   glUnmapBuffer(GL_PIXEL_PACK_BUFFER);
 }
