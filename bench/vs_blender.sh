@@ -77,7 +77,10 @@ bl_render=$(seconds blender -b --factory-startup --python "$work/render.py" -- "
 printf '%-40s %8s %8s %8s\n' "job" "skinbake" "blender" "ratio"
 printf '%-40s %7.2fs %7.2fs %7.1fx\n' "bake BrainStem 300 frames -> PC2" "$sb_bake" "$bl_bake" "$(echo "$bl_bake / $sb_bake" | bc -l)"
 printf '%-40s %7.2fs %7.2fs %7.1fx\n' "render CesiumMan 30 frames 1024^2 PNG" "$sb_render" "$bl_render" "$(echo "$bl_render / $sb_render" | bc -l)"
-# Both bakes must be the same animation, or the ratio means nothing (Blender keeps glTF's vertex
-# order; CesiumMan's 5-frame bakes agree within 1e-4 of the diagonal).
-echo "same vertices: $("$skinbake" diff "$work/bl.pc2" "$work/sb.pc2" --cache-tol 1e-4 | head -1)"
+# Both bakes must be the same animation, or the ratio means nothing. Blender keeps glTF's vertex
+# order, but interpolates a rotation's four components linearly where glTF (and skinbake, and
+# three.js) slerps: BrainStem's keys are 1/37.5 s apart, and its frames a quarter of the way
+# between two keys differ by up to 5.1e-4 of the diagonal, those on a key or halfway (where the
+# two coincide) by under 2.5e-5 (README "Against Blender"). A wrong frame or clip is far above 1e-3.
+echo "same vertices: $("$skinbake" diff "$work/bl.pc2" "$work/sb.pc2" --cache-tol 1e-3 | head -1)"
 ls "$work"/bl_frames/frame_*.png >/dev/null
