@@ -153,7 +153,9 @@ void BM_Mipmaps(benchmark::State& state) {
 }
 
 // range(0): encoding threads (0: render_sequence's default).
-void BM_Sequence(benchmark::State& state, const std::string& asset) {
+// write_frames false: the frames are drawn and read back as by `skinbake render`, then dropped,
+// the reference for the drawing-speed goal (the sequence with PNG writing within 15 % of it).
+void BM_Sequence(benchmark::State& state, const std::string& asset, bool write_frames) {
   const Scene* scene = scene_or_skip(asset, state);
   if (!scene) return;
   RenderSequenceOptions options;
@@ -162,6 +164,7 @@ void BM_Sequence(benchmark::State& state, const std::string& asset) {
   options.settings.width = options.settings.height = 1024;
   options.settings.msaa = 4;
   options.encode_threads = static_cast<int>(state.range(0));
+  options.write_frames = write_frames;
   Diagnostics diagnostics;
   // steady_fps: from the first frame written to the last, without the set-up (context, shader
   // compilation, camera pass, loading the image codec), as the Draw benchmarks count.
@@ -184,7 +187,13 @@ BENCHMARK_CAPTURE(BM_Draw, CesiumMan_no_encoding, kCesiumMan, kNoEncoding)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Sequence, CesiumMan, kCesiumMan)
+BENCHMARK_CAPTURE(BM_Sequence, CesiumMan_no_encoding, kCesiumMan, false)
+    ->ArgName("encode_threads")
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Sequence, CesiumMan, kCesiumMan, true)
     ->ArgName("encode_threads")
     ->Arg(0)
     ->Arg(1)
@@ -218,7 +227,7 @@ BENCHMARK_CAPTURE(BM_Draw, BrainStem_exr, kBrainStem, static_cast<int>(ImageForm
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2)
     ->UseRealTime();
-BENCHMARK_CAPTURE(BM_Sequence, BrainStem, kBrainStem)
+BENCHMARK_CAPTURE(BM_Sequence, BrainStem, kBrainStem, true)
     ->ArgName("encode_threads")
     ->Arg(0)
     ->Unit(benchmark::kMillisecond)

@@ -55,6 +55,7 @@ set(UNIT_TESTS
   unit/image_palette_test.cpp
   unit/render_texture_mipmaps_test.cpp
   unit/render_screen_rect_test.cpp
+  unit/render_render_sequence_test.cpp
 )
 add_executable(unit_tests ${UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf ${CMAKE_DL_LIBS})

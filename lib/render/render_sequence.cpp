@@ -468,6 +468,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
           coco->add(labels, rig ? view.name + "/" + entry["file"].get<std::string>()
                                 : entry["file"].get<std::string>());
       }
+      if (!options.write_frames) continue;
       if (passes.any())
         write_passes(writers, view.dir, entry, std::move(planes[v]), options.png_compression);
       if (!options.video_only)
