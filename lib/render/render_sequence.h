@@ -45,9 +45,9 @@ struct RenderSequenceOptions {
   // no frame files are written. `crf`: -1 for the codec's default.
   std::filesystem::path video;
   bool video_only = false;
-  // false: every frame is drawn and read back as usual, then dropped: no frame or pass file is
-  // encoded or written, so the manifest lists none. render_bench's reference for how fast the
-  // sequence draws when encoding costs nothing.
+  // false: every frame is drawn and read back as usual, then dropped: no frame, second-pass or
+  // pass file is encoded or written, so the manifest lists none (annotations, COCO and a video
+  // still are). render_bench's reference for how fast the sequence draws without encoding.
   bool write_frames = true;
   int crf = -1;
   // A contact sheet (render/contact_sheet.h) of up to `sheet_frames` evenly spaced frames.
