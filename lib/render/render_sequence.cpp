@@ -462,8 +462,15 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
             frame, range.time(frame), scene, pose, keypoints.keypoints,
             pinhole(view.camera_at(frame), settings.width, settings.height), image, epsilon, box);
         std::filesystem::path name = entry["file"].get<std::string>();
-        if (options.annotations)
-          write_json(view.dir / "annotations" / name.replace_extension(".json"), labels);
+        if (options.annotations) {
+          // On a writer thread, as the frames are: written here, each file's fsync held up the
+          // drawing (512², 30 frames: 0.03 s of a 0.9 s render).
+          const auto path = view.dir / "annotations" / name.replace_extension(".json");
+          writers.write(path, [path, labels] {
+            write_json(path, labels);
+            return WrittenFile{};
+          });
+        }
         if (coco)
           coco->add(labels, rig ? view.name + "/" + entry["file"].get<std::string>()
                                 : entry["file"].get<std::string>());
