@@ -402,10 +402,9 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     video = std::make_unique<VideoWriter>(options.video, settings.width, settings.height, range.fps,
                                           options.crf);
   // Each frame to draw's cameras and rectangles (one per view) and box, and each view's area, the
-  // union of
-  // its rectangles, to which the renderers confine their multisampled targets (a third of the
-  // image for CesiumMan, whose full-size clears were a seventh of a 1024x1024 render's CPU time:
-  // perf). The area spans every frame of the selection, not this process's only, so that a
+  // union of its rectangles, to which the renderers confine their multisampled targets (a third
+  // of the image for CesiumMan, whose full-size clears were a seventh of a 1024x1024 render's CPU
+  // time: perf). The area spans every frame of the selection, not this process's only, so that a
   // shard, a resumed run and a one-camera run draw each frame at the same place as one process
   // drawing every frame and view, and give the same bytes (tested).
   struct Framed {
@@ -445,7 +444,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
     const int frame = todo[done];
     const Pose pose = std::move(poses_in_flight.front());
     poses_in_flight.pop_front();
-    const Bounds box = framed.at(frame).box;  // for the annotations of every view
+    const Framed& placed = framed.at(frame);  // its cameras and box, for the annotations
     std::vector<PassPlanes> planes;
     std::vector<Image> images = renderer.retrieve_views(passes.any() ? &planes : nullptr);
     std::vector<Image> second_images;
@@ -458,9 +457,10 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
       if (video) video->add(image);  // in frame order, on this thread: the encoder is sequential
       if (sheet && sheet->wants(frame)) sheet->add(frame, image);
       if (annotate) {
-        const nlohmann::json labels = annotate_frame(
-            frame, range.time(frame), scene, pose, keypoints.keypoints,
-            pinhole(view.camera_at(frame), settings.width, settings.height), image, epsilon, box);
+        const nlohmann::json labels =
+            annotate_frame(frame, range.time(frame), scene, pose, keypoints.keypoints,
+                           pinhole(placed.cameras[v], settings.width, settings.height), image,
+                           epsilon, placed.box);
         std::filesystem::path name = entry["file"].get<std::string>();
         if (options.annotations) {
           // On a writer thread, as the frames are: written here, each file's fsync held up the
@@ -468,7 +468,7 @@ RenderSequenceReport render_sequence(const Scene& scene, const RenderSequenceOpt
           const auto path = view.dir / "annotations" / name.replace_extension(".json");
           writers.write(path, [path, labels] {
             write_json(path, labels);
-            return WrittenFile{};
+            return WrittenFile{};  // not a manifest entry: no size or hash to record
           });
         }
         if (coco)
