@@ -124,20 +124,50 @@ inline __attribute__((always_inline)) Float8 scaled(const Float8& v, float w) {
 #endif
 }
 
-// c0 * a + c1 * b + c2 * c + c3 for the columns in (lo = c0 c1, hi = c2 c3) and `abc` as
-// (a, b, c) in lanes 0-2: two multiplies and two halvings instead of lane extractions.
+// The point c0 * a + c1 * b + c2 * c + c3 for the columns in (lo = c0 c1, hi = c2 c3) and `abc`
+// as (a, b, c) in lanes 0-2: two multiplies and two halvings instead of lane extractions.
 inline __attribute__((always_inline)) Float8 spread_ab(const Float8& abc) {
   return __builtin_shufflevector(abc, abc, 0, 0, 0, 0, 1, 1, 1, 1);
 }
-// `d` is 1 for a point (the translation counts) and 0 for a direction.
-inline __attribute__((always_inline)) Float4 transform(const Float8& lo, const Float8& hi,
-                                                       const Float8& abc, float d) {
-  const Float8 ds = Float8{} + d;
+inline __attribute__((always_inline)) Float4 transform_point(const Float8& lo, const Float8& hi,
+                                                             const Float8& abc) {
+  const Float8 ones = Float8{} + 1.0f;
   const Float8 ab = spread_ab(abc);
-  const Float8 cd = __builtin_shufflevector(abc, ds, 2, 2, 2, 2, 8, 8, 8, 8);
+  const Float8 cd = __builtin_shufflevector(abc, ones, 2, 2, 2, 2, 8, 8, 8, 8);
   const Float8 sum = lo * ab + hi * cd;
   return __builtin_shufflevector(sum, sum, 0, 1, 2, 3) +
          __builtin_shufflevector(sum, sum, 4, 5, 6, 7);
+}
+
+// The same transform as four-lane multiply-adds, each coordinate broadcast from memory: the
+// columns are the halves of lo and hi, so there is no cross-lane shuffle, which CPUs that split
+// 256-bit operations in two (Zen 1) run as several micro-ops each. Taken for spans with normals,
+// two transforms a vertex: 4-influence normals on the 1 M-vertex mesh 97 -> 118 M on two threads
+// and 43 -> 71 M on one, BrainStem's 117 -> 139 M (AMD EPYC Zen 1, medians of five alternating
+// runs); no change on Zen 3. Positions alone keep `transform_point`: there the loop is bound by
+// its loads, and two more broadcasts a vertex measured no faster (bench/PERFORMANCE.md).
+inline __attribute__((always_inline)) Float4 low_half(const Float8& v) {
+  return __builtin_shufflevector(v, v, 0, 1, 2, 3);
+}
+inline __attribute__((always_inline)) Float4 high_half(const Float8& v) {
+  return __builtin_shufflevector(v, v, 4, 5, 6, 7);
+}
+template <bool kPoint>  // a point (the translation counts), or a direction
+inline __attribute__((always_inline)) Float4 transform_broadcast(const Float8& lo, const Float8& hi,
+                                                                 const float* xyz) {
+  Float4 r;
+  if constexpr (kPoint)
+    r = high_half(hi) + low_half(lo) * xyz[0];
+  else {  // a product of its own, so that the next line's multiply-add is the only contraction
+#if __has_builtin(__builtin_assoc_barrier)
+    r = __builtin_assoc_barrier(low_half(lo) * xyz[0]);
+#else
+    r = low_half(lo) * xyz[0];
+#endif
+  }
+  r += high_half(lo) * xyz[1];
+  r += low_half(hi) * xyz[2];
+  return r;
 }
 
 // Normals: kNone, kOwnMatrix (the palette's normal matrices blended too), kFromSkin (the blended
@@ -192,6 +222,7 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   // compiler knows, and it reloaded every pointer after each of them.
   const std::uint32_t* const outputs = s.outputs;
   const float* const normals = s.normals;
+  const float* const positions = s.positions;
   const float* palette[F];
   glm::vec3* out_positions[F];
   glm::vec3* out_normals[F];
@@ -236,19 +267,24 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
           }
         }
       }
-      // (x, y, z) read as eight floats (the arrays end in kPadding floats).
-      const Float8 position = load8(s.positions + 3 * i);
-      for (int f = 0; f < F; ++f) {
-        const Float4 p = transform(m_lo[f], m_hi[f], position, 1.0f);
-        at(out_positions[f], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
-      }
-      if constexpr (kNormals != kNone) {
-        const Float8 normal = load8(normals + 3 * i);
+      if constexpr (kNormals == kNone) {
+        // (x, y, z) read as eight floats (the arrays end in kPadding floats).
+        const Float8 position = load8(positions + 3 * i);
+        for (int f = 0; f < F; ++f) {
+          const Float4 p = transform_point(m_lo[f], m_hi[f], position);
+          at(out_positions[f], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+        }
+      } else {
+        for (int f = 0; f < F; ++f) {
+          const Float4 p = transform_broadcast<true>(m_lo[f], m_hi[f], positions + 3 * i);
+          at(out_positions[f], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+        }
         // Each n's fourth lane is 0: every palette column's is.
         for (int f = 0; f < F; ++f)
-          unnormalized[f][i - block] = kNormals == kOwnMatrix
-                                           ? transform(nm_lo[f], nm_hi[f], normal, 0.0f)
-                                           : transform(m_lo[f], m_hi[f], normal, 0.0f);
+          unnormalized[f][i - block] =
+              kNormals == kOwnMatrix
+                  ? transform_broadcast<false>(nm_lo[f], nm_hi[f], normals + 3 * i)
+                  : transform_broadcast<false>(m_lo[f], m_hi[f], normals + 3 * i);
       }
     }
     if constexpr (kNormals != kNone) {
