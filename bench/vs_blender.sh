@@ -81,6 +81,7 @@ printf '%-40s %7.2fs %7.2fs %7.1fx\n' "render CesiumMan 30 frames 1024^2 PNG" "$
 # order, but interpolates a rotation's four components linearly where glTF (and skinbake, and
 # three.js) slerps: BrainStem's keys are 1/37.5 s apart, and its frames a quarter of the way
 # between two keys differ by up to 5.1e-4 of the diagonal, those on a key or halfway (where the
-# two coincide) by under 2.5e-5 (README "Against Blender"). A wrong frame or clip is far above 1e-3.
+# two coincide) by under 2.5e-5 (bench/PERFORMANCE.md "Against Blender"). A wrong frame or
+# clip is far above 1e-3.
 echo "same vertices: $("$skinbake" diff "$work/bl.pc2" "$work/sb.pc2" --cache-tol 1e-3 | head -1)"
 ls "$work"/bl_frames/frame_*.png >/dev/null

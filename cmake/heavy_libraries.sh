@@ -4,7 +4,7 @@
 # them into the image codec module ahead of OpenImageIO, so that they come first in the module's
 # lookup scope: ld.so resolves each relocation by walking that scope from the front, and a
 # library late in it (Debian's libgdal is the 165th of 260 in OpenImageIO's own order) pays that
-# walk for each of its tens of thousands of relocations (README "Start-up").
+# walk for each of its tens of thousands of relocations (bench/PERFORMANCE.md "Start-up").
 # Prints nothing when ldd or readelf is missing: the order is a speed-up, never a requirement.
 #   heavy_libraries.sh LIBRARY COUNT
 set -u

@@ -69,8 +69,9 @@ void AtomicFile::write(const void* data, size_t size) {
   // Write-behind: hand each 8 MB to the kernel's writeback as soon as it is written, so that the
   // disk works while the caller computes the next frames and commit()'s fsync waits only for the
   // tail. A bake of BrainStem (123 MB of PC2) waited 0.16 s in fsync without, 0.10 s with; its
-  // wall time went 0.30 -> 0.27 s (median of 10 alternating runs, README "Against Blender").
-  // Smaller files (frames, passes) never reach it. Only a hint: errors are fsync's to report.
+  // wall time went 0.30 -> 0.27 s (median of 10 alternating runs, bench/PERFORMANCE.md "Against
+  // Blender"). Smaller files (frames, passes) never reach it. Only a hint: errors are fsync's to
+  // report.
   constexpr size_t kWriteBehind = size_t{8} << 20;
   if (written_ - handed_ >= kWriteBehind) {
     ::sync_file_range(fd_, static_cast<off_t>(handed_), static_cast<off_t>(written_ - handed_),

@@ -121,7 +121,7 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
       spec.attribute("png:compressionLevel", input.png_compression);
       // The "up" row filter alone (PNG_FILTER_UP): on rendered frames it deflates as well as
       // libpng's default adaptive choice among all five filters, in two thirds of the time
-      // (bench/render_bench EncodePng; README "Performance").
+      // (bench/render_bench EncodePng; bench/PERFORMANCE.md "Rendering").
       spec.attribute("png:filter", 0x20);
     }
   }

@@ -115,7 +115,7 @@ nlohmann::json frame_entry(const RenderSequenceOptions& options, const FrameRang
 }
 
 // Run-length coding for the float passes: mostly background zeros, so 10-15 % larger files than
-// zip at a fifth of its CPU time, which llvmpipe shares (README "Render passes").
+// zip at a fifth of its CPU time, which llvmpipe shares (bench/PERFORMANCE.md "Render passes").
 const char* const kPassCompression = "rle";
 
 // Queues the writes of one frame's passes into `dir`.
