@@ -26,7 +26,9 @@ sanitized_suite() {
   # tests/sanitizer/dynamic_tls_leak_check.cpp reproduces it and says why.
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0
   export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
-  BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=Debug -DSKINBAKE_SANITIZE=ON
+  # No benchmarks: no test runs them, and the suite's build above already compiles them.
+  BUILD_DIR=build-asan bash scripts/build.sh -DCMAKE_BUILD_TYPE=Debug -DSKINBAKE_SANITIZE=ON \
+    -DSKINBAKE_BUILD_BENCH=OFF
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
 }
 
