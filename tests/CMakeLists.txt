@@ -6,7 +6,7 @@ set(SKINBAKE_TEST_VENV "/opt/skinbake/test-venv" CACHE PATH
 set(SKINBAKE_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
     "Third-party test assets (tests that need them skip when the folder is absent)")
 
-add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp support/morph_assets.cpp support/weights_rig.cpp)
+add_library(skinbake_test_support STATIC support/run_command.cpp support/temp_dir.cpp support/broken_assets.cpp support/gltf_json.cpp support/image_read.cpp support/nudged_asset.cpp support/morph_assets.cpp support/weights_rig.cpp support/checked_frames.cpp)
 target_include_directories(skinbake_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_executable(peak_rss support/peak_rss.cpp)
 add_dependencies(skinbake_test_support peak_rss)

@@ -8,6 +8,7 @@
 #include "anim/sampler.h"
 #include "import/load_scene.h"
 #include "skin/cpu_skinner.h"
+#include "support/checked_frames.h"
 #include "support/gltf_json.h"
 #include "support/test_paths.h"
 
@@ -52,7 +53,7 @@ TEST(SharedGltfAssets, LoadMatchCountsAndSkinEveryFrame) {
     for (const Clip& clip : scene.clips) {
       const FrameRange range = frame_range(clip.duration, 30.0, "");
       size_t bad = 0, far = 0;
-      for (int frame = range.first; frame <= range.last; ++frame) {
+      for (int frame : test::checked_frames(range)) {
         for (const SkinnedVertices& mesh :
              cpu_pose_meshes(scene, sample_clip(scene, clip, range.time(frame)))) {
           for (const glm::vec3& p : mesh.positions) {

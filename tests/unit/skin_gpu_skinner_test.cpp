@@ -13,6 +13,7 @@
 #include "import/load_scene.h"
 #include "skin/cpu_skinner.h"
 #include "support/broken_assets.h"
+#include "support/checked_frames.h"
 #include "support/gltf_json.h"
 #include "support/morph_assets.h"
 #include "support/temp_dir.h"
@@ -32,7 +33,8 @@ struct Worst {
   double position = 0.0, normal = 0.0;
 };
 
-// Compares every frame of every clip (or the rest pose) of `scene`, all meshes.
+// Compares every frame of every clip (or the rest pose) of `scene`, all meshes (every fourth under
+// the sanitizer: test::checked_frames).
 Worst compare(const Scene& scene, SkinningMethod method = SkinningMethod::kLinear) {
   std::vector<int> meshes;
   for (size_t m = 0; m < scene.meshes.size(); ++m) meshes.push_back(static_cast<int>(m));
@@ -62,7 +64,7 @@ Worst compare(const Scene& scene, SkinningMethod method = SkinningMethod::kLinea
   if (scene.clips.empty()) check(rest_pose(scene));
   for (const Clip& clip : scene.clips) {
     const FrameRange range = frame_range(clip.duration, 30.0, "");
-    for (int f = range.first; f <= range.last; ++f) check(sample_clip(scene, clip, range.time(f)));
+    for (int f : test::checked_frames(range)) check(sample_clip(scene, clip, range.time(f)));
   }
   return worst;
 }

@@ -14,6 +14,7 @@
 #include "gl/gl_context.h"
 #include "import/load_scene.h"
 #include "skin/gpu_skinner.h"
+#include "support/checked_frames.h"
 #include "support/test_paths.h"
 
 namespace skinbake {
@@ -165,7 +166,7 @@ TEST(SkinPrecision, GpuBrainStemIsWithinTwoMillionthsOfAFloat64Evaluation) {
   const FrameRange range = frame_range(scene.clips.at(0).duration, 30.0, "");
   double worst = 0.0;
   std::vector<glm::vec3> positions, normals;
-  for (int frame = range.first; frame <= range.last; ++frame) {
+  for (int frame : test::checked_frames(range)) {
     gpu.submit(sample_clip(scene, scene.clips[0], range.time(frame)));
     gpu.retrieve(positions, normals);
     const std::vector<glm::dvec3> expected = reference.skinned(range.time(frame));
