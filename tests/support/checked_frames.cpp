@@ -3,14 +3,8 @@
 namespace skinbake::test {
 
 int checked_frame_stride() {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__)  // as the other tests tell the sanitizer build (GCC's macro)
   return 4;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-  return 4;
-#else
-  return 1;
-#endif
 #else
   return 1;
 #endif
