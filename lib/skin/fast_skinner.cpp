@@ -22,10 +22,15 @@ namespace {
 // fourth lane 0), then the normal matrix's three columns, then padding: 32 floats, so that one
 // entry is two 64-byte lines and blending is whole-vector work.
 constexpr int kEntry = 32;
-constexpr std::size_t kChunkVertices = 8192;
-constexpr std::size_t kFramesPerTask = 8;
+// A pair entry: one joint's entries of two consecutive frames, column by column, each column as
+// eight floats (the first frame's four, then the second's): the skin matrix's four columns, then
+// the normal matrix's three, then padding. Two frames skinned in one pass then blend, transform
+// and normalize in full eight-float vectors, with no lane shuffles (skin_pair).
+constexpr int kPairEntry = 64;
 // Floats after each vertex array: the kernel loads a vertex's three floats as eight.
 constexpr std::size_t kPadding = 5;
+constexpr std::size_t kChunkVertices = 8192;
+constexpr std::size_t kFramesPerTask = 8;
 
 void store_entry(const glm::dmat4& m, float* entry) {
   const glm::dmat3 n = glm::transpose(glm::inverse(glm::dmat3(m)));
@@ -34,6 +39,19 @@ void store_entry(const glm::dmat4& m, float* entry) {
     for (int r = 0; r < 3; ++r) entry[4 * c + r] = static_cast<float>(m[c][r]);
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) entry[16 + 4 * c + r] = static_cast<float>(n[c][r]);
+}
+
+// Interleaves palettes `a` and `b` (of kEntry floats an entry) column by column into `pair`.
+void interleave_palettes(const std::vector<float>& a, const std::vector<float>& b,
+                         std::vector<float>& pair) {
+  const std::size_t entries = a.size() / kEntry;
+  pair.assign(entries * kPairEntry, 0.0f);
+  for (std::size_t j = 0; j < entries; ++j)
+    for (int column = 0; column < 7; ++column)
+      for (int r = 0; r < 4; ++r) {
+        pair[kPairEntry * j + 8 * column + r] = a[kEntry * j + 4 * column + r];
+        pair[kPairEntry * j + 8 * column + 4 + r] = b[kEntry * j + 4 * column + r];
+      }
 }
 
 // Whether every matrix's 3x3 is a similarity (a rotation, maybe mirrored, times a scale) of one
@@ -61,7 +79,8 @@ bool similarities_of_one_scale(const std::vector<glm::dmat4>& skin) {
 
 // Frames a span skins at once: a task's frames share a chunk's inputs, so that two frames per
 // pass read each vertex's joints, weights and position once for both (loads were the loop's
-// bound: 18 per vertex at 4 influences, 13 per vertex and frame for two; perf annotate).
+// bound: 18 per vertex at 4 influences, 13 per vertex and frame for two; perf annotate), and
+// transform both in eight-lane vectors (kPairEntry).
 constexpr int kFramesAtOnce = 2;
 
 // What one chunk of one group needs, for `frames` (1 or kFramesAtOnce) frames that share the
@@ -69,10 +88,12 @@ constexpr int kFramesAtOnce = 2;
 // `outputs` maps them back.
 struct Span {
   int frames;
-  const float* palette[kFramesAtOnce];  // per frame
+  // The frame's palette (kEntry floats a joint), or for two frames both interleaved (kPairEntry).
+  const float* palette;
   // `influences` per vertex: each joint's palette entry as a float offset (kEntry * joint), so
   // that the kernel adds it to the palette without widening or scaling an index (four
-  // instructions less per influence than a 16-bit joint index: perf annotate).
+  // instructions less per influence than a 16-bit joint index: perf annotate); twice that in a
+  // pair palette, which the addressing scales for free.
   const std::uint32_t* entries;
   const float* weights;    // `influences` per vertex
   const float* positions;  // 3 per vertex
@@ -124,47 +145,35 @@ inline __attribute__((always_inline)) Float8 scaled(const Float8& v, float w) {
 #endif
 }
 
-// The point c0 * a + c1 * b + c2 * c + c3 for the columns in (lo = c0 c1, hi = c2 c3) and `abc`
-// as (a, b, c) in lanes 0-2: two multiplies and two halvings instead of lane extractions.
-inline __attribute__((always_inline)) Float8 spread_ab(const Float8& abc) {
-  return __builtin_shufflevector(abc, abc, 0, 0, 0, 0, 1, 1, 1, 1);
-}
-inline __attribute__((always_inline)) Float4 transform_point(const Float8& lo, const Float8& hi,
-                                                             const Float8& abc) {
-  const Float8 ones = Float8{} + 1.0f;
-  const Float8 ab = spread_ab(abc);
-  const Float8 cd = __builtin_shufflevector(abc, ones, 2, 2, 2, 2, 8, 8, 8, 8);
-  const Float8 sum = lo * ab + hi * cd;
-  return __builtin_shufflevector(sum, sum, 0, 1, 2, 3) +
-         __builtin_shufflevector(sum, sum, 4, 5, 6, 7);
-}
-
-// The same transform as four-lane multiply-adds, each coordinate broadcast from memory: the
-// columns are the halves of lo and hi, so there is no cross-lane shuffle, which CPUs that split
-// 256-bit operations in two (Zen 1) run as several micro-ops each. Taken for spans with normals,
-// two transforms a vertex: 4-influence normals on the 1 M-vertex mesh 97 -> 118 M on two threads
-// and 43 -> 71 M on one, BrainStem's 117 -> 139 M (AMD EPYC Zen 1, medians of five alternating
-// runs); no change on Zen 3. Positions alone keep `transform_point`: there the loop is bound by
-// its loads, and two more broadcasts a vertex measured no faster (bench/PERFORMANCE.md).
+// Transforms by a blended matrix whose columns are the halves of lo (c0 c1) and hi (c2 c3), in
+// four-lane multiply-adds of each coordinate broadcast to every lane: no cross-lane shuffle,
+// which CPUs that split 256-bit operations in two (Zen 1) run as several micro-ops each
+// (4-influence normals on the 1 M-vertex mesh 97 -> 118 M on two threads: bench/PERFORMANCE.md).
+// Their order is skin_pair's, lane for lane.
 inline __attribute__((always_inline)) Float4 low_half(const Float8& v) {
   return __builtin_shufflevector(v, v, 0, 1, 2, 3);
 }
 inline __attribute__((always_inline)) Float4 high_half(const Float8& v) {
   return __builtin_shufflevector(v, v, 4, 5, 6, 7);
 }
-template <bool kPoint>  // a point (the translation counts), or a direction
-inline __attribute__((always_inline)) Float4 transform_broadcast(const Float8& lo, const Float8& hi,
+// The point c3 + c0 * x + c1 * y + c2 * z, for (x, y, z) in the first lanes of `xyz`: one load a
+// vertex, its coordinates spread by in-lane shuffles (skin_pair says why).
+inline __attribute__((always_inline)) Float4 transform_point(const Float8& lo, const Float8& hi,
+                                                             const Float4& xyz) {
+  Float4 r = high_half(hi) + low_half(lo) * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0);
+  r += high_half(lo) * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1);
+  r += low_half(hi) * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2);
+  return r;
+}
+// The direction c0 * x + c1 * y + c2 * z, each coordinate broadcast from memory.
+inline __attribute__((always_inline)) Float4 transform_direction(const Float8& lo, const Float8& hi,
                                                                  const float* xyz) {
-  Float4 r;
-  if constexpr (kPoint)
-    r = high_half(hi) + low_half(lo) * xyz[0];
-  else {  // a product of its own, so that the next line's multiply-add is the only contraction
+  // A product of its own, so that the next line's multiply-add is the only contraction.
 #if __has_builtin(__builtin_assoc_barrier)
-    r = __builtin_assoc_barrier(low_half(lo) * xyz[0]);
+  Float4 r = __builtin_assoc_barrier(low_half(lo) * xyz[0]);
 #else
-    r = low_half(lo) * xyz[0];
+  Float4 r = low_half(lo) * xyz[0];
 #endif
-  }
   r += high_half(lo) * xyz[1];
   r += low_half(hi) * xyz[2];
   return r;
@@ -216,22 +225,20 @@ inline __attribute__((always_inline)) glm::vec3& at(glm::vec3* base, std::uint32
   return *reinterpret_cast<glm::vec3*>(reinterpret_cast<char*>(base) + offset);
 }
 
-template <int K, Normals kNormals, int F>
+// Skins a one-frame span: K influences per vertex, normals as kNormals says.
+template <int K, Normals kNormals>
 inline __attribute__((always_inline)) void skin_span(const Span& s) {
   // Locals, not s's members, in the loops: the output stores could alias s as far as the
   // compiler knows, and it reloaded every pointer after each of them.
   const std::uint32_t* const outputs = s.outputs;
   const float* const normals = s.normals;
   const float* const positions = s.positions;
-  const float* palette[F];
-  glm::vec3* out_positions[F];
-  glm::vec3* out_normals[F];
-  for (int f = 0; f < F; ++f)
-    palette[f] = s.palette[f], out_positions[f] = s.out_positions[f],
-    out_normals[f] = s.out_normals[f];
+  const float* const palette = s.palette;
+  glm::vec3* const out_positions = s.out_positions[0];
+  glm::vec3* const out_normals = s.out_normals[0];
   // Past a short last block the entries are stale: normalized with the rest, never stored.
-  Float4 unnormalized[F][kNormalBlock] = {};
-  float inverse[F][kNormalBlock];
+  Float4 unnormalized[kNormalBlock] = {};
+  float inverse[kNormalBlock];
   // Positions only: the whole span is one block.
   const std::size_t block_size = kNormals == kNone ? s.count : kNormalBlock;
   for (std::size_t block = 0; block < s.count; block += block_size) {
@@ -241,59 +248,119 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
     for (std::size_t i = block; i < block_end; ++i) {
       const std::uint32_t* entries = s.entries + K * i;
       const float* weights = s.weights + K * i;
-      // m: each frame's blended skin matrix's columns; nm: its blended normal matrix's.
-      Float8 m_lo[F], m_hi[F], nm_lo[F], nm_hi[F];
-      for (int f = 0; f < F; ++f) {
-        const float* first = palette[f] + entries[0];
-        // One influence: its normalized weight is exactly 1 (w / w), so the entry is the matrix.
-        m_lo[f] = load8(first), m_hi[f] = load8(first + 8);
-        if constexpr (K > 1)
-          m_lo[f] = scaled(m_lo[f], weights[0]), m_hi[f] = scaled(m_hi[f], weights[0]);
-        if constexpr (kNormals == kOwnMatrix) {
-          nm_lo[f] = load8(first + 16), nm_hi[f] = load8(first + 24);
-          if constexpr (K > 1)
-            nm_lo[f] = scaled(nm_lo[f], weights[0]), nm_hi[f] = scaled(nm_hi[f], weights[0]);
-        }
+      // m: the blended skin matrix's columns; nm: the blended normal matrix's.
+      const float* first = palette + entries[0];
+      // One influence: its normalized weight is exactly 1 (w / w), so the entry is the matrix.
+      Float8 m_lo = load8(first), m_hi = load8(first + 8), nm_lo, nm_hi;
+      if constexpr (K > 1) m_lo = scaled(m_lo, weights[0]), m_hi = scaled(m_hi, weights[0]);
+      if constexpr (kNormals == kOwnMatrix) {
+        nm_lo = load8(first + 16), nm_hi = load8(first + 24);
+        if constexpr (K > 1) nm_lo = scaled(nm_lo, weights[0]), nm_hi = scaled(nm_hi, weights[0]);
       }
       for (int k = 1; k < K; ++k) {
         const float w = weights[k];
-        for (int f = 0; f < F; ++f) {
-          const float* entry = palette[f] + entries[k];
-          m_lo[f] += w * load8(entry);
-          m_hi[f] += w * load8(entry + 8);
-          if constexpr (kNormals == kOwnMatrix) {
-            nm_lo[f] += w * load8(entry + 16);
-            nm_hi[f] += w * load8(entry + 24);
-          }
+        const float* entry = palette + entries[k];
+        m_lo += w * load8(entry);
+        m_hi += w * load8(entry + 8);
+        if constexpr (kNormals == kOwnMatrix) {
+          nm_lo += w * load8(entry + 16);
+          nm_hi += w * load8(entry + 24);
         }
       }
-      if constexpr (kNormals == kNone) {
-        // (x, y, z) read as eight floats (the arrays end in kPadding floats).
-        const Float8 position = load8(positions + 3 * i);
-        for (int f = 0; f < F; ++f) {
-          const Float4 p = transform_point(m_lo[f], m_hi[f], position);
-          at(out_positions[f], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+      Float4 xyz;  // (x, y, z, the next vertex's x): the arrays end in kPadding floats
+      std::memcpy(&xyz, positions + 3 * i, sizeof xyz);
+      const Float4 p = transform_point(m_lo, m_hi, xyz);
+      at(out_positions, outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+      // Each n's fourth lane is 0: every palette column's is.
+      if constexpr (kNormals == kOwnMatrix)
+        unnormalized[i - block] = transform_direction(nm_lo, nm_hi, normals + 3 * i);
+      else if constexpr (kNormals == kFromSkin)
+        unnormalized[i - block] = transform_direction(m_lo, m_hi, normals + 3 * i);
+    }
+    if constexpr (kNormals != kNone) {
+      inverse_lengths(unnormalized, block_end - block, inverse);
+      for (std::size_t i = block; i < block_end; ++i) {
+        const Float4 n = unnormalized[i - block] * inverse[i - block];
+        at(out_normals, outputs[i]) = glm::vec3(n[0], n[1], n[2]);
+      }
+    }
+  }
+}
+
+// skin_span for two frames at once on their interleaved palette (kPairEntry): every vector holds
+// one column of both frames, so each transform is three eight-lane multiply-adds for the two
+// frames, where two single frames take three four-lane ones each and two lane shuffles. Per lane
+// the same operations in the same order as skin_span, so each frame's bits are those of skinning
+// it alone (tested).
+template <int K, Normals kNormals>
+inline __attribute__((always_inline)) void skin_pair(const Span& s) {
+  const std::uint32_t* const outputs = s.outputs;
+  const float* const normals = s.normals;
+  const float* const positions = s.positions;
+  const float* const palette = s.palette;
+  glm::vec3* const out_positions[2] = {s.out_positions[0], s.out_positions[1]};
+  glm::vec3* const out_normals[2] = {s.out_normals[0], s.out_normals[1]};
+  // Per vertex the two frames' normals (x, y, z, 0) side by side, normalized after the block.
+  Float8 unnormalized[kNormalBlock] = {};
+  float inverse[2 * kNormalBlock];
+  const std::size_t block_size = kNormals == kNone ? s.count : kNormalBlock;
+  for (std::size_t block = 0; block < s.count; block += block_size) {
+    const std::size_t block_end = std::min(s.count, block + block_size);
+#pragma GCC unroll 2
+    for (std::size_t i = block; i < block_end; ++i) {
+      const std::uint32_t* entries = s.entries + K * i;
+      const float* weights = s.weights + K * i;
+      // Span::entries count kEntry floats a joint; pair entries are twice as long.
+      const float* first = palette + 2 * std::size_t{entries[0]};
+      Float8 m[4], nm[3];
+      for (int c = 0; c < 4; ++c) {
+        m[c] = load8(first + 8 * c);
+        if constexpr (K > 1) m[c] = scaled(m[c], weights[0]);
+      }
+      if constexpr (kNormals == kOwnMatrix)
+        for (int c = 0; c < 3; ++c) {
+          nm[c] = load8(first + 32 + 8 * c);
+          if constexpr (K > 1) nm[c] = scaled(nm[c], weights[0]);
         }
-      } else {
-        for (int f = 0; f < F; ++f) {
-          const Float4 p = transform_broadcast<true>(m_lo[f], m_hi[f], positions + 3 * i);
-          at(out_positions[f], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
-        }
-        // Each n's fourth lane is 0: every palette column's is.
-        for (int f = 0; f < F; ++f)
-          unnormalized[f][i - block] =
-              kNormals == kOwnMatrix
-                  ? transform_broadcast<false>(nm_lo[f], nm_hi[f], normals + 3 * i)
-                  : transform_broadcast<false>(m_lo[f], m_hi[f], normals + 3 * i);
+      for (int k = 1; k < K; ++k) {
+        const float w = weights[k];
+        const float* entry = palette + 2 * std::size_t{entries[k]};
+        for (int c = 0; c < 4; ++c) m[c] += w * load8(entry + 8 * c);
+        if constexpr (kNormals == kOwnMatrix)
+          for (int c = 0; c < 3; ++c) nm[c] += w * load8(entry + 32 + 8 * c);
+      }
+      // One load and three lane broadcasts, not three broadcasts from memory: without normals the
+      // loop is bound by its loads. With the broadcasts from memory the 4-influence case was 4-11 %
+      // slower than as two single frames, this way 4-6 % faster; 8 influences 6-14 %; with
+      // normals the two ways measure the same (bench/PERFORMANCE.md).
+      const Float8 xyz = load8(positions + 3 * i);
+      Float8 p = m[3] + m[0] * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0, 0, 0, 0, 0);
+      p += m[1] * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1, 1, 1, 1, 1);
+      p += m[2] * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2, 2, 2, 2, 2);
+      at(out_positions[0], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+      at(out_positions[1], outputs[i]) = glm::vec3(p[4], p[5], p[6]);
+      if constexpr (kNormals != kNone) {
+        const float* n = normals + 3 * i;
+        const Float8* columns = kNormals == kOwnMatrix ? nm : m;
+#if __has_builtin(__builtin_assoc_barrier)
+        Float8 r = __builtin_assoc_barrier(columns[0] * n[0]);
+#else
+        Float8 r = columns[0] * n[0];
+#endif
+        r += columns[1] * n[1];
+        r += columns[2] * n[2];
+        unnormalized[i - block] = r;
       }
     }
     if constexpr (kNormals != kNone) {
-      for (int f = 0; f < F; ++f) {
-        inverse_lengths(unnormalized[f], block_end - block, inverse[f]);
-        for (std::size_t i = block; i < block_end; ++i) {
-          const Float4 n = unnormalized[f][i - block] * inverse[f][i - block];
-          at(out_normals[f], outputs[i]) = glm::vec3(n[0], n[1], n[2]);
-        }
+      // As Float4s: frame 0's and frame 1's normal of each vertex in turn.
+      inverse_lengths(reinterpret_cast<const Float4*>(unnormalized), 2 * (block_end - block),
+                      inverse);
+      for (std::size_t i = block; i < block_end; ++i) {
+        const Float8 n = unnormalized[i - block];
+        const float a = inverse[2 * (i - block)], b = inverse[2 * (i - block) + 1];
+        at(out_normals[0], outputs[i]) = glm::vec3(n[0] * a, n[1] * a, n[2] * a);
+        at(out_normals[1], outputs[i]) = glm::vec3(n[4] * b, n[5] * b, n[6] * b);
       }
     }
   }
@@ -301,8 +368,8 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
 
 template <int K, Normals kNormals>
 inline __attribute__((always_inline)) void skin_frames(const Span& s) {
-  if (s.frames == kFramesAtOnce) return skin_span<K, kNormals, kFramesAtOnce>(s);
-  skin_span<K, kNormals, 1>(s);
+  if (s.frames == kFramesAtOnce) return skin_pair<K, kNormals>(s);
+  skin_span<K, kNormals>(s);
 }
 
 template <Normals kNormals>
@@ -506,7 +573,7 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
       if (source.empty()) return;
       to.reserve(3 * p.count + kPadding);
       for (std::uint32_t v : order) to.insert(to.end(), {source[v].x, source[v].y, source[v].z});
-      to.resize(to.size() + kPadding, 0.0f);  // the kernel reads each vertex as eight floats
+      to.resize(to.size() + kPadding, 0.0f);
     };
     for (std::uint32_t v : order)
       p.outputs.push_back(static_cast<std::uint32_t>(sizeof(glm::vec3)) * v);
@@ -546,6 +613,7 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
     input.palettes.resize(scene_.skins.size() + meshes_.size());
     input.normals_from_skin.assign(input.palettes.size(), 0);
     input.targets.resize(meshes_.size());
+    input.pair_palettes.resize(input.palettes.size());
     for (std::size_t m = 0; m < meshes_.size(); ++m) {
       const Prepared& p = meshes_[m];
       const Mesh& mesh = scene_.meshes[p.mesh];
@@ -571,6 +639,11 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
     out[f].positions.resize(vertices_);
     out[f].normals.resize(normals_ ? vertices_ : 0);
   }
+  // Each frame's palettes interleaved with the next frame's, for the passes that skin both.
+  for (std::size_t f = 0; f + 1 < poses.size(); ++f)
+    for (std::size_t slot = 0; slot < inputs_[f].palettes.size(); ++slot)
+      interleave_palettes(inputs_[f].palettes[slot], inputs_[f + 1].palettes[slot],
+                          inputs_[f].pair_palettes[slot]);
   // A task is one chunk of vertices for a run of frames: the chunk's inputs (about 40 bytes a
   // vertex) are read from memory once and stay in cache for the run, so that a mesh larger than
   // the caches costs its output writes, not its input reads, per frame.
@@ -633,8 +706,9 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
     const std::size_t k = static_cast<std::size_t>(group.influences);
     Span span{};
     span.frames = count;
+    span.palette = count == kFramesAtOnce ? inputs[0].pair_palettes[slot].data()
+                                          : inputs[0].palettes[slot].data();
     for (int f = 0; f < count; ++f) {
-      span.palette[f] = inputs[f].palettes[slot].data();
       span.out_positions[f] = frames[f].positions.data() + p.first;
       span.out_normals[f] = normals_ ? frames[f].normals.data() + p.first : nullptr;
     }

@@ -79,6 +79,7 @@ class FastSkinner {
   // targets.
   struct FrameInput {
     std::vector<std::vector<float>> palettes;
+    std::vector<std::vector<float>> pair_palettes;  // interleaved with the next frame's, if any
     std::vector<char> normals_from_skin;
     std::vector<std::vector<std::pair<int, float>>> targets;
   };
