@@ -10,7 +10,8 @@
 // multiply-adds, which GCC vectorizes
 // (two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline and picked
 // at run time: CpuKernel); vertex chunks and runs of frames are spread over a thread pool, and
-// two consecutive frames that morph alike share one pass over a chunk's inputs.
+// two consecutive frames that morph alike share one pass over a chunk's inputs, on a palette
+// that interleaves the two frames' matrices so that each vector holds a column of both.
 #pragma once
 
 #include <cstdint>
@@ -79,7 +80,7 @@ class FastSkinner {
   // targets.
   struct FrameInput {
     std::vector<std::vector<float>> palettes;
-    std::vector<std::vector<float>> pair_palettes;  // interleaved with the next frame's, if any
+    std::vector<std::vector<float>> pair_palettes;  // each interleaved with the next frame's
     std::vector<char> normals_from_skin;
     std::vector<std::vector<std::pair<int, float>>> targets;
   };
