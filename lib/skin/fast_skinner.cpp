@@ -342,11 +342,7 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
       if constexpr (kNormals != kNone) {
         const float* n = normals + 3 * i;
         const Float8* columns = kNormals == kOwnMatrix ? nm : m;
-#if __has_builtin(__builtin_assoc_barrier)
-        Float8 r = __builtin_assoc_barrier(columns[0] * n[0]);
-#else
-        Float8 r = columns[0] * n[0];
-#endif
+        Float8 r = scaled(columns[0], n[0]);  // the first product rounded, as transform_direction's
         r += columns[1] * n[1];
         r += columns[2] * n[2];
         unnormalized[i - block] = r;
