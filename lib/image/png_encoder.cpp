@@ -7,7 +7,6 @@
 #include <zlib.h>
 
 #include <algorithm>
-#include <cstring>
 #include <memory>
 
 #include <fmt/format.h>
@@ -200,6 +199,7 @@ std::string encode_png(const PngPixels& pixels, int level, std::vector<unsigned 
   if (pixels.channels < 1 || pixels.channels > 4)
     return fmt::format("PNG stores 1 to 4 channels, not {}", pixels.channels);
   if (pixels.width < 1 || pixels.height < 1) return "PNG cannot store an empty image";
+  if (!pixels.bytes == !pixels.words) return "the PNG encoder needs either 8-bit or 16-bit samples";
   // igzip takes at most 4 GiB at a time, and a batch holds at least one row.
   const std::size_t row_bytes =
       std::size_t(pixels.width) * pixels.channels * (pixels.words ? 2 : 1);

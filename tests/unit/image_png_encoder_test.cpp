@@ -220,6 +220,10 @@ TEST(PngEncoder, RefusesWhatPngCannotStore) {
   input = colour_input(4, 4, 4, bytes, 2);
   input.data = EncodeInput::Data::kHalf;
   EXPECT_EQ(image_codec().encode("x.png", input, "", png), "PNG stores integer samples only");
+  input = colour_input(4, 4, 4, bytes, 2);
+  input.bytes = nullptr;
+  EXPECT_EQ(image_codec().encode("x.png", input, "", png),
+            "the PNG encoder needs either 8-bit or 16-bit samples");
 }
 
 }  // namespace
