@@ -138,12 +138,17 @@ struct IdatSink {
 std::string deflate_igzip(RowFilter& rows, int level, IdatSink& sink) {
   static constexpr std::uint32_t kLevelBuffer[3] = {ISAL_DEF_LVL0_DEFAULT, ISAL_DEF_LVL1_DEFAULT,
                                                     ISAL_DEF_LVL2_DEFAULT};
-  // igzip's hash tables and tokens for this level; it initialises what it reads.
-  std::unique_ptr<std::uint8_t[]> level_buffer(new std::uint8_t[kLevelBuffer[level] + 1]);
-  isal_zstream stream;
+  // igzip's hash tables and tokens for this level, and its state (82 KB, with the history), both
+  // zeroed: isal_deflate_init does not set all of the state that igzip reads. With the state on
+  // the stack as it left it, the same rows deflated to other bytes (one byte in 78,000, decoding
+  // to the same rows) under AddressSanitizer in a process that had drawn other frames first
+  // (tests/scheduler/slurm_test.sh compares frames of shards and of one process byte for byte).
+  std::vector<std::uint8_t> level_buffer(kLevelBuffer[level] + 1);
+  const auto state = std::make_unique<isal_zstream>();
+  isal_zstream& stream = *state;
   isal_deflate_init(&stream);
   stream.level = level;
-  stream.level_buf = level_buffer.get();
+  stream.level_buf = level_buffer.data();
   stream.level_buf_size = kLevelBuffer[level];
   stream.gzip_flag = IGZIP_ZLIB;
   stream.flush = NO_FLUSH;
