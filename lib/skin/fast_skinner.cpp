@@ -137,7 +137,9 @@ inline __attribute__((always_inline)) Float8 load8(const float* p) {
 // frame range (CesiumMan, the tube: hundreds of vertices a frame). Clang 14 (the fuzz build's)
 // has no such builtin and needs none: it contracts within one expression only
 // (-ffp-contract=on), and this product is an expression of its own.
-inline __attribute__((always_inline)) Float8 scaled(const Float8& v, float w) {
+// One template for the eight-lane blends and the four-lane transforms of single frames.
+template <typename Vector>
+inline __attribute__((always_inline)) Vector scaled(const Vector& v, float w) {
 #if __has_builtin(__builtin_assoc_barrier)
   return __builtin_assoc_barrier(v * w);
 #else
@@ -169,11 +171,7 @@ inline __attribute__((always_inline)) Float4 transform_point(const Float8& lo, c
 inline __attribute__((always_inline)) Float4 transform_direction(const Float8& lo, const Float8& hi,
                                                                  const float* xyz) {
   // A product of its own, so that the next line's multiply-add is the only contraction.
-#if __has_builtin(__builtin_assoc_barrier)
-  Float4 r = __builtin_assoc_barrier(low_half(lo) * xyz[0]);
-#else
-  Float4 r = low_half(lo) * xyz[0];
-#endif
+  Float4 r = scaled(low_half(lo), xyz[0]);
   r += high_half(lo) * xyz[1];
   r += low_half(hi) * xyz[2];
   return r;
