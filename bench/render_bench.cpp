@@ -2,7 +2,7 @@
 //  - Draw/<asset>/<side>: frames per second of skinning + drawing + readback alone ("no encoding"),
 //    and with each frame encoded on the drawing thread (png, exr), with the time split between
 //    the two;
-//  - EncodePng/<level>: one CesiumMan 1024x1024 frame deflated at zlib level 0-9: time and bytes
+//  - EncodePng/<level>: one CesiumMan 1024x1024 frame at --png-compression 0-9: time and bytes
 //    (the table behind --png-compression's default);
 //  - Sequence/<asset>: render_sequence() as `skinbake render` runs it (drawing pipelined with
 //    readback, encoding on the writer threads), 30 frames at 1024x1024 PNG: its fps against the
@@ -98,7 +98,7 @@ void BM_Draw(benchmark::State& state, const std::string& asset, int format) {
   state.counters["encode_ms"] = 1e3 * encoding / frames;
 }
 
-// range(0): zlib level.
+// range(0): --png-compression level (image/png_encoder.h).
 void BM_EncodePng(benchmark::State& state) {
   const Scene* scene = scene_or_skip(kCesiumMan, state);
   if (!scene) return;

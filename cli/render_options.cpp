@@ -67,7 +67,7 @@ void add_render_options(CLI::App& cmd, RenderCliOptions& o) {
       ->capture_default_str();
   cmd.add_flag("--depth", o.depth, "EXR: add a Z channel (eye distance)");
   cmd.add_option("--png-compression", o.png_compression,
-                 "PNG: zlib level, 0 (none, fastest) to 9 (smallest, slowest)")
+                 "PNG: 0 (stored, largest), 1 (igzip: fast), 2-9 (zlib: smaller, slower)")
       ->capture_default_str();
   cmd.add_flag("--resume", o.resume, "Skip frames whose files already exist");
   cmd.add_option("--video", o.video,

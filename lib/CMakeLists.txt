@@ -107,7 +107,9 @@ target_link_libraries(skinbake_lib
 # or write (image/image_codec.h says why). libskinbake looks for it where the install puts it
 # relative to the executable (cmake/packaging.cmake), then where this build puts it.
 # It encodes videos too (image/ffmpeg_video.cpp), with the FFmpeg libraries OpenImageIO maps anyway.
-add_library(skinbake_image_codec MODULE image/oiio_codec.cpp image/ffmpeg_video.cpp)
+# PNG is encoded by image/png_encoder.cpp, with ISA-L's igzip and zlib, not by OpenImageIO.
+add_library(skinbake_image_codec MODULE image/oiio_codec.cpp image/png_encoder.cpp
+                                        image/ffmpeg_video.cpp)
 target_include_directories(skinbake_image_codec PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The libraries of OpenImageIO's closure with the most relocations are linked in ahead of it, so
 # that they lead the module's lookup scope and ld.so finds their symbols without walking past
@@ -119,7 +121,7 @@ string(REPLACE "\n" ";" SKINBAKE_CODEC_FIRST "${SKINBAKE_CODEC_FIRST}")
 message(STATUS "Image codec module: links first ${SKINBAKE_CODEC_FIRST}")
 target_link_libraries(skinbake_image_codec PRIVATE "-Wl,--push-state,--no-as-needed"
                       ${SKINBAKE_CODEC_FIRST} "-Wl,--pop-state" PkgConfig::OpenImageIO
-                      PkgConfig::FFmpeg)
+                      PkgConfig::FFmpeg PkgConfig::ISAL ZLIB::ZLIB fmt::fmt)
 # Only its entry point is exported: no template instance of ours interposes on OpenImageIO's own.
 set_target_properties(skinbake_image_codec PROPERTIES CXX_VISIBILITY_PRESET hidden
                       VISIBILITY_INLINES_HIDDEN ON)

@@ -11,7 +11,7 @@ PACKAGES=(
   libtinygltf-dev libstb-dev nlohmann-json3-dev
   libassimp-dev libpugixml-dev
   libglm-dev
-  libopenimageio-dev openimageio-tools libssl-dev
+  libopenimageio-dev openimageio-tools libssl-dev libisal-dev zlib1g-dev
   libavcodec-dev libavformat-dev libavutil-dev libswscale-dev fonts-dejavu-core
   libegl-dev libegl1-mesa-dev libgl-dev libosmesa6-dev libgl1-mesa-dri libglx-mesa0
   libcli11-dev libfmt-dev

@@ -48,6 +48,7 @@ set(UNIT_TESTS
   unit/skin_gpu_skinner_test.cpp
   unit/gl_shader_source_test.cpp
   unit/image_image_io_test.cpp
+  unit/image_png_encoder_test.cpp
   unit/report_scene_info_test.cpp
   unit/jobs_shard_test.cpp
   unit/jobs_batch_test.cpp
@@ -58,7 +59,7 @@ set(UNIT_TESTS
   unit/render_render_sequence_test.cpp
 )
 add_executable(unit_tests ${UNIT_TESTS})
-target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf ${CMAKE_DL_LIBS})
+target_link_libraries(unit_tests PRIVATE skinbake_test_support skinbake_tinygltf ZLIB::ZLIB ${CMAKE_DL_LIBS})
 # Holds the dynamic loader's lock inside dlopen() for skin_fast_skinner_test.cpp.
 add_library(loader_lock_module MODULE support/loader_lock_module.cpp)
 add_dependencies(unit_tests loader_lock_module)

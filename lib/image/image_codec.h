@@ -27,7 +27,7 @@ struct EncodeInput {
   int width = 0, height = 0, channels = 0;
   const std::uint8_t* bytes = nullptr;  // 8-bit formats
   const float* floats = nullptr;        // EXR
-  int png_compression = 6;              // zlib level 0-9
+  int png_compression = 1;              // 0-9 (png_encoder.h)
   // Data textures (vertex animation textures): values stored as they are, with no colour space
   // or alpha convention, from `floats` (EXR: float32 or half) or `words` (16-bit PNG).
   enum class Data { kNone, kHalf, kFloat, kUint16 } data = Data::kNone;

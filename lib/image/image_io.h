@@ -26,9 +26,10 @@ struct WrittenFile {
   std::string sha256;
 };
 
-// zlib level of PNG frames unless told otherwise: README "Performance" has size against time.
-inline constexpr int kDefaultPngCompression = 2;
-// Throws InputError unless `level` is a zlib level (0-9).
+// PNG compression level (image/png_encoder.h: 0 stored, 1 igzip, 2-9 zlib) unless told
+// otherwise: README "Performance" has size against time.
+inline constexpr int kDefaultPngCompression = 1;
+// Throws InputError unless `level` is a PNG compression level (0-9).
 void check_png_compression(int level);
 
 // Writes `image` to `path` atomically (cache/atomic_file.h: checked writes, fsync, rename).

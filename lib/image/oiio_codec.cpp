@@ -12,6 +12,7 @@
 #include <OpenImageIO/imageio.h>
 
 #include "image/image_codec.h"
+#include "image/png_encoder.h"
 
 namespace skinbake {
 
@@ -70,6 +71,18 @@ void set_exr_attributes(OIIO::ImageSpec& spec) {
 
 std::string encode(const std::string& name, const EncodeInput& input, const std::string& scratch,
                    std::vector<unsigned char>& encoded) {
+  using Data = EncodeInput::Data;
+  if (input.format == ImageFormat::kPng) {
+    // Colour images are 8-bit, data images 16-bit (image_io.cpp): png_encoder.h says why PNG
+    // does not go through OpenImageIO.
+    if (input.data != Data::kNone && input.data != Data::kUint16)
+      return "PNG stores integer samples only";
+    return encode_png(
+        PngPixels{input.width, input.height, input.channels,
+                  input.data == Data::kNone ? input.bytes : nullptr,
+                  input.data == Data::kUint16 ? input.words : nullptr, input.data == Data::kNone},
+        input.png_compression, encoded);
+  }
   auto out = OIIO::ImageOutput::create(name);
   if (!out) return "OpenImageIO cannot write this format: " + or_unknown(OIIO::geterror());
   // TIFF goes through a scratch file: libtiff seeks back over what it wrote, and OpenImageIO
@@ -79,7 +92,6 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
   if (in_memory) out->set_ioproxy(&memory);
   const std::string target = in_memory ? name : scratch;
   const bool exr = input.format == ImageFormat::kExr;
-  using Data = EncodeInput::Data;
   if (input.data != Data::kNone) {
     // A data texture: no colour space attribute (no sRGB or gAMA chunk), no alpha channel.
     const OIIO::TypeDesc type = input.data == Data::kUint16  ? OIIO::TypeDesc::UINT16
@@ -89,10 +101,6 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
     spec.alpha_channel = -1;
     if (!input.channel_names.empty()) spec.channelnames = input.channel_names;
     if (exr) set_exr_attributes(spec), spec.attribute("compression", input.exr_compression);
-    if (input.format == ImageFormat::kPng) {
-      spec.attribute("png:compressionLevel", input.png_compression);
-      spec.attribute("png:filter", 0x20);
-    }
     bool ok = out->open(target, spec);
     ok =
         ok && (input.data == Data::kUint16 ? out->write_image(OIIO::TypeDesc::UINT16, input.words)
@@ -117,13 +125,6 @@ std::string encode(const std::string& name, const EncodeInput& input, const std:
     // without this OpenImageIO would divide the sRGB values by alpha once more.
     spec.attribute("oiio:UnassociatedAlpha", 1);
     if (input.format == ImageFormat::kJpeg) spec.attribute("Compression", "jpeg:95");
-    if (input.format == ImageFormat::kPng) {
-      spec.attribute("png:compressionLevel", input.png_compression);
-      // The "up" row filter alone (PNG_FILTER_UP): on rendered frames it deflates as well as
-      // libpng's default adaptive choice among all five filters, in two thirds of the time
-      // (bench/render_bench EncodePng; bench/PERFORMANCE.md "Rendering").
-      spec.attribute("png:filter", 0x20);
-    }
   }
   bool ok = out->open(target, spec);
   ok = ok && (exr ? out->write_image(OIIO::TypeDesc::FLOAT, input.floats)

@@ -35,7 +35,7 @@ struct RenderSequenceOptions {
   bool depth = false;         // EXR: add a Z channel
   // Render passes are settings.passes (render/passes.h): files beside each frame
   // (pass_file_name), joint_palette.json and mesh_palette.json beside them.
-  int png_compression = kDefaultPngCompression;  // zlib level 0-9
+  int png_compression = kDefaultPngCompression;  // 0-9 (image/png_encoder.h)
   int encode_threads = 0;  // writer threads; 0: one per core, at most 4 (README "Performance")
   bool resume = false;     // skip frames whose files exist (complete: they are renamed into place)
   // This process's share of the frames (jobs/shard.h). The camera still frames the whole

@@ -335,7 +335,7 @@ TEST(CliRender, PngCompressionTradesSizeForTimeNotPixels) {
   test::TempDir dir;
   std::vector<std::uintmax_t> bytes;
   std::vector<test::ReadImage> images;
-  for (const char* level : {"0", "2", "9"}) {
+  for (const char* level : {"0", "1", "2", "9"}) {
     const auto r = run_skinbake({"render", kTube, (dir / level).string(), "--size", "128x128",
                                  "--frames", "3", "--png-compression", level, "--quiet"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -346,10 +346,12 @@ TEST(CliRender, PngCompressionTradesSizeForTimeNotPixels) {
         nlohmann::json::parse(test::read_file(dir / level / "manifest.json"));
     EXPECT_EQ(manifest["options"]["png_compression"], std::atoi(level));
   }
-  // Level 0 stores the rows as they are (128 x (1 + 128 x 4) bytes and more); 9 deflates hardest.
+  // Level 0 stores the rows as they are (128 x (1 + 128 x 4) bytes and more); 1 (igzip) deflates
+  // fastest, 2 (zlib) smaller, 9 hardest.
   EXPECT_GT(bytes[0], 128u * (1 + 128 * 4));
   EXPECT_LT(bytes[1], bytes[0] / 4);
   EXPECT_LE(bytes[2], bytes[1]);
+  EXPECT_LE(bytes[3], bytes[2]);
   for (size_t i = 1; i < images.size(); ++i)
     EXPECT_EQ(images[i].pixels, images[0].pixels) << "PNG is lossless at every level";
 }
