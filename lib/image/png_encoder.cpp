@@ -143,8 +143,8 @@ struct IdatSink {
 // matches point to, never what they decode to, depends on where the state lies. Shards, --resume
 // and --cameras promise the same bytes from the same pixels, and frames written by a shard
 // differed from one process's (the clean-clone CI's scheduler tests, before 17fc761). Level 0 has
-// its own kernel (igzip_body.asm), which loads the input there; PngEncoder.SameBytesWherever-
-// TheEncoderLies checks it.
+// its own kernel (igzip_body.asm), which loads the input into that register before the same
+// step. The unit test PngEncoder.SameBytesWhereverTheEncoderLies checks it.
 std::string deflate_igzip(RowFilter& rows, IdatSink& sink) {
   // Level 0 keeps its hash table in the state (82 KB, with the history): no level buffer.
   const auto state = std::make_unique<isal_zstream>();

@@ -151,7 +151,7 @@ TEST(PngEncoder, ColourImagesCarrySrgbAndEveryChunkItsCrc) {
 TEST(PngEncoder, DataImagesAreSixteenBitWithoutAColourSpace) {
   std::mt19937 random(3);
   for (int channels = 1; channels <= 4; ++channels)
-    for (int level : {0, 2, 9}) {
+    for (int level : {0, 1, 2, 9}) {
       SCOPED_TRACE(testing::Message() << channels << " channels, level " << level);
       std::vector<std::uint16_t> words(std::size_t(19) * 11 * channels);
       for (std::uint16_t& w : words) w = std::uint16_t(random());
@@ -203,7 +203,7 @@ TEST(PngEncoder, RowsWiderThanABatchAndTallThinImages) {
   for (auto [w, h] : {std::pair{20000, 3}, std::pair{1, 3000}, std::pair{1, 1}}) {
     SCOPED_TRACE(testing::Message() << w << "x" << h);
     const auto bytes = frame_like(w, h, 4, unsigned(w + h));
-    for (int level : {0, 2, 7}) {
+    for (int level : {0, 1, 2, 7}) {
       int channels = 0;
       EXPECT_EQ(decode<std::uint8_t>(encode(colour_input(w, h, 4, bytes, level)),
                                      OIIO::TypeDesc::UINT8, channels),
