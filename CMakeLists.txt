@@ -46,7 +46,7 @@ find_package(OpenSSL REQUIRED)  # SHA-256 of assets in render manifests
 pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # FFmpeg's libraries for render --video (in the image codec module, beside OpenImageIO).
 pkg_check_modules(FFmpeg REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
-# PNG's deflate: ISA-L's igzip at the fast levels, zlib at the others (lib/image/png_encoder.h).
+# PNG's deflate: ISA-L's igzip at the fast level, zlib at the others (lib/image/png_encoder.h).
 pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 find_package(ZLIB REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -61,6 +61,11 @@ void put_header(std::vector<unsigned char>& out, const PngPixels& pixels) {
   put_chunk(out, "cHRM", chromaticities.data(), chromaticities.size());
 }
 
+// Bytes of one stored row, its filter-type byte left out.
+std::size_t row_bytes_of(const PngPixels& pixels) {
+  return std::size_t(pixels.width) * pixels.channels * (pixels.words ? 2 : 1);
+}
+
 // The image's rows as PNG stores them: each behind its filter-type byte, "up"-filtered (every
 // byte minus the byte above it; the first row's "above" is zeros). On rendered frames "up" alone
 // deflates as well as an adaptive choice among the five filters, in a fraction of the time
@@ -69,7 +74,7 @@ class RowFilter {
  public:
   explicit RowFilter(const PngPixels& pixels)
       : pixels_(pixels),
-        row_bytes_(std::size_t(pixels.width) * pixels.channels * (pixels.words ? 2 : 1)),
+        row_bytes_(row_bytes_of(pixels)),
         zeros_(row_bytes_, 0),
         rows_per_batch_(std::max<std::size_t>(1, kBatchBytes / (row_bytes_ + 1))) {
     if (pixels.words) swapped_[0].resize(row_bytes_), swapped_[1].resize(row_bytes_);
@@ -207,9 +212,7 @@ std::string encode_png(const PngPixels& pixels, int level, std::vector<unsigned 
   if (pixels.width < 1 || pixels.height < 1) return "PNG cannot store an empty image";
   if (!pixels.bytes == !pixels.words) return "the PNG encoder needs either 8-bit or 16-bit samples";
   // igzip takes at most 4 GiB at a time, and a batch holds at least one row.
-  const std::size_t row_bytes =
-      std::size_t(pixels.width) * pixels.channels * (pixels.words ? 2 : 1);
-  if (row_bytes >= (std::size_t(1) << 31))
+  if (row_bytes_of(pixels) >= (std::size_t(1) << 31))
     return fmt::format("{} pixels are too wide a row for the PNG encoder", pixels.width);
   if (level < 0 || level > 9) return fmt::format("PNG compression level {} is not 0-9", level);
   encoded.assign(kSignature, kSignature + sizeof kSignature);

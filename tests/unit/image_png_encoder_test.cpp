@@ -10,8 +10,6 @@
 #include <fmt/format.h>
 
 #include <cstdint>
-#include <fstream>
-#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -61,11 +59,6 @@ std::vector<unsigned char> encode(const EncodeInput& input) {
   const std::string why = image_codec().encode("x.png", input, "", png);
   EXPECT_EQ(why, "");
   return png;
-}
-
-std::vector<unsigned char> read_bytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 EncodeInput colour_input(int w, int h, int channels, const std::vector<std::uint8_t>& bytes,
@@ -245,7 +238,8 @@ TEST(PngEncoder, SameBytesWhereverTheEncoderLies) {
   std::vector<std::vector<char>> spacers;
   for (int frame = 50; frame <= 57; ++frame) {
     const auto file = dir.path() / fmt::format("frame_{:04d}.png", frame);
-    const std::vector<unsigned char> png = read_bytes(file);
+    const std::string written = test::read_file(file);
+    const std::vector<unsigned char> png(written.begin(), written.end());
     int channels = 0;
     const auto bytes = decode<std::uint8_t>(png, OIIO::TypeDesc::UINT8, channels);
     ASSERT_EQ(channels, 4);
