@@ -8,9 +8,10 @@
 
 namespace skinbake {
 
-// A 1000 x 1000 vertex sheet standing along +Y, skinned to a chain of 100 joints that sway.
-inline Scene generated_scene(int influences) {
-  constexpr int kSide = 1000, kJoints = 100;
+// A side x side vertex sheet (1000: a million vertices) standing along +Y, skinned to a chain of
+// 100 joints that sway.
+inline Scene generated_scene(int influences, int side = 1000) {
+  constexpr int kJoints = 100;
   Scene scene;
   scene.source = "generated";
   Skin skin;
@@ -30,9 +31,9 @@ inline Scene generated_scene(int influences) {
   Mesh mesh;
   mesh.name = "sheet";
   mesh.skin = 0;
-  for (int r = 0; r < kSide; ++r)
-    for (int c = 0; c < kSide; ++c) {
-      const float y = 10.0f * r / kSide;
+  for (int r = 0; r < side; ++r)
+    for (int c = 0; c < side; ++c) {
+      const float y = 10.0f * r / side;
       mesh.positions.emplace_back(c / 100.0f, y, 0.0f);
       mesh.normals.emplace_back(0, 0, 1);
       std::array<std::uint16_t, kMaxInfluences> joints{};

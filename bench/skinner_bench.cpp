@@ -2,7 +2,8 @@
 // the CPU reference, the fast CPU skinner on 1 and 2 threads, and the GPU path (submit + readback;
 // llvmpipe where there is no GPU). Nothing is written: vertex x frames per second of skinning
 // alone, on BrainStem (34,159 vertices, as the asset binds them) and on the generated sheet of a
-// million vertices with 1, 4 or 8 influences each, with and without normals.
+// million vertices with 1, 4 or 8 influences each, with and without normals, and on a
+// 40,000-vertex one with 4.
 //   build/bench/skinner_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -120,6 +121,16 @@ void BM_Generated(benchmark::State& state, Path path) {
   skin(state, scenes.at(influences), path, state.range(1) != 0, 4);
 }
 
+// A game character's size: one 40,000-vertex mesh (a 200 x 200 sheet), 8 frames a call as
+// `bake` hands the fast skinner a batch on two threads. Here the split into chunks decides
+// whether both threads are busy.
+void BM_Sheet40k(benchmark::State& state, Path path) {
+  static std::map<int, Scene> scenes;
+  const int influences = static_cast<int>(state.range(0));
+  if (!scenes.count(influences)) scenes.emplace(influences, generated_scene(influences, 200));
+  skin(state, scenes.at(influences), path, state.range(1) != 0, 8);
+}
+
 #define SKINNER_CASES(name, path)             \
   BENCHMARK_CAPTURE(BM_BrainStem, name, path) \
       ->ArgName("normals")                    \
@@ -131,6 +142,12 @@ void BM_Generated(benchmark::State& state, Path path) {
   BENCHMARK_CAPTURE(BM_Generated, name, path) \
       ->ArgNames({"influences", "normals"})   \
       ->ArgsProduct({{1, 4, 8}, {0, 1}})      \
+      ->Unit(benchmark::kMillisecond)         \
+      ->MinTime(0.5)                          \
+      ->UseRealTime();                        \
+  BENCHMARK_CAPTURE(BM_Sheet40k, name, path)  \
+      ->ArgNames({"influences", "normals"})   \
+      ->ArgsProduct({{4}, {0, 1}})            \
       ->Unit(benchmark::kMillisecond)         \
       ->MinTime(0.5)                          \
       ->UseRealTime()

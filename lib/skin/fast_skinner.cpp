@@ -29,7 +29,11 @@ constexpr int kEntry = 32;
 constexpr int kPairEntry = 64;
 // Floats after each vertex array: the kernel loads a vertex's three floats as eight.
 constexpr std::size_t kPadding = 5;
-constexpr std::size_t kChunkVertices = 8192;
+// Vertices per chunk, the unit a thread takes: at most kMaxChunkVertices, whose inputs stay in
+// the L2 cache for a task's run of frames, and at least kMinChunkVertices, a floor that keeps a
+// task's fixed costs small against its vertices; in between, small enough to give every thread
+// kChunksPerThread chunks (chunk_vertices). Powers of two, so whole normal blocks (kNormalBlock).
+constexpr std::size_t kMaxChunkVertices = 8192, kMinChunkVertices = 1024, kChunksPerThread = 4;
 constexpr std::size_t kFramesPerTask = 8;
 
 void store_entry(const glm::dmat4& m, float* entry) {
@@ -510,6 +514,26 @@ const char* cpu_kernel_name(CpuKernel kernel) {
   return "?";
 }
 
+namespace {
+
+// The chunk size for meshes of `counts` vertices on `threads` threads: kMaxChunkVertices, halved
+// while the meshes make fewer than kChunksPerThread chunks a thread. With fixed 8192-vertex
+// chunks a 40,000-vertex mesh made five, three for one thread and two for the other, which then
+// waited, and a mesh under 8192 vertices kept one thread of two busy while a batch of frames ran
+// (bake hands over eight at a time). Many meshes (BrainStem's 59) keep the largest chunks.
+std::size_t chunk_vertices(const std::vector<std::size_t>& counts, int threads) {
+  const std::size_t wanted = kChunksPerThread * static_cast<std::size_t>(std::max(1, threads));
+  std::size_t size = kMaxChunkVertices;
+  for (; size > kMinChunkVertices; size /= 2) {
+    std::size_t chunks = 0;
+    for (std::size_t count : counts) chunks += (count + size - 1) / size;
+    if (chunks >= wanted) break;
+  }
+  return size;
+}
+
+}  // namespace
+
 FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, bool normals,
                          ThreadPool& pool, CpuKernel kernel)
     : scene_(scene), pool_(pool), normals_(normals), kernel_(kernel) {
@@ -517,6 +541,9 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
   if (!cpu_runs(kernel))
     throw std::invalid_argument(
         fmt::format("this CPU cannot run the {} fast skinner", cpu_kernel_name(kernel)));
+  std::vector<std::size_t> counts;
+  for (int index : meshes) counts.push_back(scene.meshes[index].positions.size());
+  const std::size_t chunk_size = chunk_vertices(counts, pool.threads());
   for (int index : meshes) {
     const Mesh& mesh = scene.meshes[index];
     Prepared p;
@@ -579,9 +606,9 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
       gather(target.normal_deltas, t.normals);
       p.targets.push_back(std::move(t));
     }
-    for (std::size_t begin = 0; begin < p.count; begin += kChunkVertices)
+    for (std::size_t begin = 0; begin < p.count; begin += chunk_size)
       chunks_.push_back(
-          {static_cast<int>(meshes_.size()), begin, std::min(p.count, begin + kChunkVertices)});
+          {static_cast<int>(meshes_.size()), begin, std::min(p.count, begin + chunk_size)});
     meshes_.push_back(std::move(p));
   }
 }

@@ -18,6 +18,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "anim/frame_range.h"
 #include "import/load_scene.h"
@@ -249,6 +250,93 @@ TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAloneOnRealMeshes) {
           normals_differing += together[f].normals[v] != alone[f].normals[v];
         EXPECT_EQ(positions, 0u) << "positions differing in frame " << f;
         EXPECT_EQ(normals_differing, 0u) << "normals differing in frame " << f;
+      }
+    }
+  }
+}
+
+// A side x side sheet of vertices over a chain of four joints that bend, vertex v bound to
+// 1 + v % 4 of them, with normals: groups of every influence count interleaved through the mesh,
+// so that chunk boundaries fall inside groups.
+Scene bending_sheet(int side) {
+  constexpr int kJoints = 4;
+  Scene scene;
+  scene.source = "bending sheet";
+  Skin skin;
+  Clip clip;
+  clip.name = "bend";
+  clip.duration = 1.0f;
+  for (int j = 0; j < kJoints; ++j) {
+    Node node;
+    node.name = fmt::format("j{}", j);
+    node.parent = j - 1;
+    node.rest.translation = glm::dvec3(0, j ? 1.0 : 0.0, 0);
+    if (j > 0) scene.nodes[j - 1].children.push_back(j);
+    scene.nodes.push_back(node);
+    skin.joints.push_back(j);
+    skin.inverse_bind.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(0, -float(j), 0)));
+    Channel channel;
+    channel.node = j;
+    channel.path = ChannelPath::kRotation;
+    channel.times = {0.0f, 1.0f};
+    const glm::quat q = glm::angleAxis(0.3f * float(j + 1), glm::normalize(glm::vec3(1, 0, 2)));
+    channel.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
+    clip.channels.push_back(channel);
+  }
+  scene.skins.push_back(skin);
+  scene.clips.push_back(clip);
+  Mesh mesh;
+  mesh.name = "sheet";
+  mesh.skin = 0;
+  for (int r = 0; r < side; ++r)
+    for (int c = 0; c < side; ++c) {
+      const std::size_t v = mesh.positions.size();
+      mesh.positions.emplace_back(float(c) / side, 4.0f * float(r) / side, 0.0f);
+      mesh.normals.push_back(glm::normalize(glm::vec3(0.1f * float(c % 7), 0.2f, 1.0f)));
+      std::array<std::uint16_t, kMaxInfluences> joints{};
+      std::array<float, kMaxInfluences> weights{};
+      const int influences = 1 + static_cast<int>(v % 4);
+      for (int i = 0; i < influences; ++i)
+        joints[i] = static_cast<std::uint16_t>(i), weights[i] = float(i + 1);
+      mesh.joints.push_back(joints);
+      mesh.weights.push_back(weights);
+    }
+  scene.meshes.push_back(std::move(mesh));
+  return scene;
+}
+
+// How the vertices are cut into chunks depends on the pool's size (a 40,000-vertex mesh makes
+// 8192-vertex chunks on one thread, 4096 on two, 2048 on three), and must not change a bit of
+// the result: every pool gives the one-thread pool's frames, and those match the reference.
+TEST(FastSkinner, ThePoolsSizeDoesNotChangeTheResult) {
+  const Scene scene = bending_sheet(200);
+  std::vector<Pose> poses;
+  for (int f = 0; f < 8; ++f) poses.push_back(sample_clip(scene, scene.clips[0], f / 7.0));
+  for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
+    SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
+    std::vector<FrameVertices> first;
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE(fmt::format("{} threads", threads));
+      ThreadPool pool(threads);
+      FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
+      std::vector<FrameVertices> out;
+      skinner.start(poses, out);
+      skinner.wait();
+      ASSERT_EQ(out.size(), poses.size());
+      if (threads == 1) {
+        first = out;
+        for (size_t f = 0; f < poses.size(); f += 7) {
+          const Agreement a = compare(scene, poses[f], out[f]);
+          EXPECT_LE(a.position, 1e-6);
+          if (normals) {
+            EXPECT_LE(a.normal, 1e-5);
+          }
+        }
+        continue;
+      }
+      for (size_t f = 0; f < poses.size(); ++f) {
+        EXPECT_TRUE(out[f].positions == first[f].positions) << "positions of frame " << f;
+        EXPECT_TRUE(out[f].normals == first[f].normals) << "normals of frame " << f;
       }
     }
   }
