@@ -289,6 +289,36 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   }
 }
 
+// Whether the vertices i..i+3 (of a span, end `end`) have consecutive outputs: then their
+// outputs are 48 bytes of each frame's array, stored as three pieces (store_piece). A span's
+// outputs increase (a group keeps the mesh's order), so a difference of three vertices means four
+// in a row: every vertex of a mesh whose vertices all have one influence count, and the runs of
+// a group elsewhere.
+inline __attribute__((always_inline)) bool four_in_a_row(const std::uint32_t* outputs,
+                                                         std::size_t i, std::size_t end) {
+  return i + 4 <= end && outputs[i + 3] - outputs[i] == 3 * sizeof(glm::vec3);
+}
+
+// The k-th of the three 16-byte pieces of four consecutive vectors a, b, c, d (x, y, z in the
+// first three lanes of each half): (a0 a1 a2 b0), (b1 b2 c0 c1), (c2 d0 d1 d2), made from the two
+// vectors it spans, so that a pass keeps no more than two of them live (all four, or the pieces
+// staged in memory, made GCC spill the blend's registers). The low half goes to `out0`, the high
+// half to `out1`, both at byte 16 * k of four vectors' outputs. Each 12-byte vector stored alone
+// is two stores (8 + 4 bytes), so four vertices of a two-frame pass made sixteen stores where
+// these make six: on Zen 2, which stores once a cycle, BrainStem's positions 1.46x as fast
+// (bench/PERFORMANCE.md "Four vertices in three stores").
+template <int k>
+inline __attribute__((always_inline)) void store_piece(const Float8& u, const Float8& v,
+                                                       glm::vec3* out0, glm::vec3* out1) {
+  Float8 piece;
+  if constexpr (k == 0) piece = __builtin_shufflevector(u, v, 0, 1, 2, 8, 4, 5, 6, 12);
+  if constexpr (k == 1) piece = __builtin_shufflevector(u, v, 1, 2, 8, 9, 5, 6, 12, 13);
+  if constexpr (k == 2) piece = __builtin_shufflevector(u, v, 2, 8, 9, 10, 6, 12, 13, 14);
+  const Float4 lo = low_half(piece), hi = high_half(piece);
+  std::memcpy(reinterpret_cast<char*>(out0) + 16 * k, &lo, sizeof lo);
+  std::memcpy(reinterpret_cast<char*>(out1) + 16 * k, &hi, sizeof hi);
+}
+
 // skin_span for two frames at once on their interleaved palette (kPairEntry): every vector holds
 // one column of both frames, so each transform is three eight-lane multiply-adds for the two
 // frames, where two single frames take three four-lane ones each and two lane shuffles. Per lane
@@ -300,6 +330,8 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
   const float* const normals = s.normals;
   const float* const positions = s.positions;
   const float* const palette = s.palette;
+  const std::uint32_t* const span_entries = s.entries;
+  const float* const span_weights = s.weights;
   glm::vec3* const out_positions[2] = {s.out_positions[0], s.out_positions[1]};
   glm::vec3* const out_normals[2] = {s.out_normals[0], s.out_normals[1]};
   // Per vertex the two frames' normals (x, y, z, 0) side by side, normalized after the block.
@@ -308,10 +340,11 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
   const std::size_t block_size = kNormals == kNone ? s.count : kNormalBlock;
   for (std::size_t block = 0; block < s.count; block += block_size) {
     const std::size_t block_end = std::min(s.count, block + block_size);
-#pragma GCC unroll 2
-    for (std::size_t i = block; i < block_end; ++i) {
-      const std::uint32_t* entries = s.entries + K * i;
-      const float* weights = s.weights + K * i;
+    // One vertex of the block for both frames: its position (frame 0 in the low half, frame 1
+    // in the high), its normals into `unnormalized`.
+    auto vertex = [&](std::size_t i) __attribute__((always_inline)) {
+      const std::uint32_t* entries = span_entries + K * i;
+      const float* weights = span_weights + K * i;
       // Span::entries count kEntry floats a joint; pair entries are twice as long.
       const float* first = palette + 2 * std::size_t{entries[0]};
       Float8 m[4], nm[3];
@@ -339,8 +372,6 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
       Float8 p = m[3] + m[0] * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0, 0, 0, 0, 0);
       p += m[1] * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1, 1, 1, 1, 1);
       p += m[2] * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2, 2, 2, 2, 2);
-      at(out_positions[0], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
-      at(out_positions[1], outputs[i]) = glm::vec3(p[4], p[5], p[6]);
       if constexpr (kNormals != kNone) {
         const float* n = normals + 3 * i;
         const Float8* columns = kNormals == kOwnMatrix ? nm : m;
@@ -349,16 +380,52 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
         r += columns[2] * n[2];
         unnormalized[i - block] = r;
       }
+      return p;
+    };
+    for (std::size_t i = block; i < block_end;) {
+      if (four_in_a_row(outputs, i, block_end)) {
+        glm::vec3* const to[2] = {&at(out_positions[0], outputs[i]),
+                                  &at(out_positions[1], outputs[i])};
+        const Float8 a = vertex(i), b = vertex(i + 1);
+        store_piece<0>(a, b, to[0], to[1]);
+        const Float8 c = vertex(i + 2);
+        store_piece<1>(b, c, to[0], to[1]);
+        store_piece<2>(c, vertex(i + 3), to[0], to[1]);
+        i += 4;
+      } else {
+        const Float8 p = vertex(i);
+        at(out_positions[0], outputs[i]) = glm::vec3(p[0], p[1], p[2]);
+        at(out_positions[1], outputs[i]) = glm::vec3(p[4], p[5], p[6]);
+        ++i;
+      }
     }
     if constexpr (kNormals != kNone) {
       // As Float4s: frame 0's and frame 1's normal of each vertex in turn.
       inverse_lengths(reinterpret_cast<const Float4*>(unnormalized), 2 * (block_end - block),
                       inverse);
-      for (std::size_t i = block; i < block_end; ++i) {
-        const Float8 n = unnormalized[i - block];
-        const float a = inverse[2 * (i - block)], b = inverse[2 * (i - block) + 1];
-        at(out_normals[0], outputs[i]) = glm::vec3(n[0] * a, n[1] * a, n[2] * a);
-        at(out_normals[1], outputs[i]) = glm::vec3(n[4] * b, n[5] * b, n[6] * b);
+      for (std::size_t i = block; i < block_end;) {
+        const Float8* n = unnormalized + (i - block);
+        const float* inv = inverse + 2 * (i - block);
+        if (four_in_a_row(outputs, i, block_end)) {
+          // Vertex q's inverse lengths, frame 0's over the low half and frame 1's over the high.
+          const Float8 all = load8(inv);
+          const Float8 a = n[0] * __builtin_shufflevector(all, all, 0, 0, 0, 0, 1, 1, 1, 1);
+          const Float8 b = n[1] * __builtin_shufflevector(all, all, 2, 2, 2, 2, 3, 3, 3, 3);
+          const Float8 c = n[2] * __builtin_shufflevector(all, all, 4, 4, 4, 4, 5, 5, 5, 5);
+          const Float8 d = n[3] * __builtin_shufflevector(all, all, 6, 6, 6, 6, 7, 7, 7, 7);
+          glm::vec3* const to[2] = {&at(out_normals[0], outputs[i]),
+                                    &at(out_normals[1], outputs[i])};
+          store_piece<0>(a, b, to[0], to[1]);
+          store_piece<1>(b, c, to[0], to[1]);
+          store_piece<2>(c, d, to[0], to[1]);
+          i += 4;
+        } else {
+          at(out_normals[0], outputs[i]) =
+              glm::vec3(n[0][0] * inv[0], n[0][1] * inv[0], n[0][2] * inv[0]);
+          at(out_normals[1], outputs[i]) =
+              glm::vec3(n[0][4] * inv[1], n[0][5] * inv[1], n[0][6] * inv[1]);
+          ++i;
+        }
       }
     }
   }

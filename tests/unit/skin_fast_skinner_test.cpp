@@ -255,10 +255,15 @@ TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAloneOnRealMeshes) {
   }
 }
 
+// Vertex v bound to 1 + v % 4 joints: groups of every influence count interleaved through the
+// mesh, no two vertices of a group in a row.
+int cycling_influences(std::size_t v) {
+  return 1 + static_cast<int>(v % 4);
+}
+
 // A side x side sheet of vertices over a chain of four joints that bend, vertex v bound to
-// 1 + v % 4 of them, with normals: groups of every influence count interleaved through the mesh,
-// so that chunk boundaries fall inside groups.
-Scene bending_sheet(int side) {
+// influences(v) of them (1 to 4), with normals, so that chunk boundaries fall inside groups.
+Scene bending_sheet(int side, int (*influences_of)(std::size_t) = cycling_influences) {
   constexpr int kJoints = 4;
   Scene scene;
   scene.source = "bending sheet";
@@ -295,7 +300,7 @@ Scene bending_sheet(int side) {
       mesh.normals.push_back(glm::normalize(glm::vec3(0.1f * float(c % 7), 0.2f, 1.0f)));
       std::array<std::uint16_t, kMaxInfluences> joints{};
       std::array<float, kMaxInfluences> weights{};
-      const int influences = 1 + static_cast<int>(v % 4);
+      const int influences = influences_of(v);
       for (int i = 0; i < influences; ++i)
         joints[i] = static_cast<std::uint16_t>(i), weights[i] = float(i + 1);
       mesh.joints.push_back(joints);
@@ -337,6 +342,42 @@ TEST(FastSkinner, ThePoolsSizeDoesNotChangeTheResult) {
       for (size_t f = 0; f < poses.size(); ++f) {
         EXPECT_TRUE(out[f].positions == first[f].positions) << "positions of frame " << f;
         EXPECT_TRUE(out[f].normals == first[f].normals) << "normals of frame " << f;
+      }
+    }
+  }
+}
+
+// Vertices in runs of 1, 2, 3, 4, 5, 7, 9 and 12 in turn, run r bound to 1 + r % 4 joints: each
+// group holds runs of two lengths, some of four vertices or more, at every offset.
+int influences_in_runs(std::size_t v) {
+  constexpr std::size_t kLengths[] = {1, 2, 3, 4, 5, 7, 9, 12};  // 43 vertices a cycle
+  std::size_t at = v % 43, run = 0;
+  while (at >= kLengths[run]) at -= kLengths[run++];
+  return 1 + static_cast<int>(run % 4);
+}
+
+// A two-frame pass stores four vertices whose outputs are consecutive as whole 16-byte pieces
+// (fast_skinner.cpp, store_piece), other vertices one by one, and a frame skinned alone every
+// vertex one by one: on a mesh whose groups mix runs of every length, the pieces must hold the
+// bits of the vertices stored one by one, at every chunk boundary, and match the reference.
+TEST(FastSkinner, FourVerticesStoredTogetherEqualVerticesStoredOneByOne) {
+  const Scene scene = bending_sheet(100, influences_in_runs);
+  std::vector<Pose> poses;
+  for (int f = 0; f < 5; ++f) poses.push_back(sample_clip(scene, scene.clips[0], 0.1 + 0.2 * f));
+  ThreadPool pool(3);  // 10,000 vertices in 1024-vertex chunks, which cut runs
+  for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
+    SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
+    FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
+    const auto [together, alone] = skin_together_and_alone(skinner, poses);
+    ASSERT_EQ(together.size(), poses.size());
+    for (size_t f = 0; f < poses.size(); ++f) {
+      SCOPED_TRACE(fmt::format("frame {}", f));
+      EXPECT_TRUE(together[f].positions == alone[f].positions);
+      EXPECT_TRUE(together[f].normals == alone[f].normals);
+      const Agreement a = compare(scene, poses[f], together[f]);
+      EXPECT_LE(a.position, 1e-6);
+      if (normals) {
+        EXPECT_LE(a.normal, 1e-5);
       }
     }
   }
