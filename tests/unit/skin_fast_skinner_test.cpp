@@ -60,6 +60,17 @@ Agreement compare(const Scene& scene, const Pose& pose, const FrameVertices& fas
   return {diagonal > 0 ? worst / diagonal : worst, worst_normal};
 }
 
+// The tests' bounds on a fast frame: positions within 1e-6 of the reference's diagonal and, with
+// `normals`, every normal component within 1e-5 of the reference's.
+void expect_like_reference(const Scene& scene, const Pose& pose, const FrameVertices& fast,
+                           bool normals) {
+  const Agreement a = compare(scene, pose, fast);
+  EXPECT_LE(a.position, 1e-6);
+  if (normals) {
+    EXPECT_LE(a.normal, 1e-5);
+  }
+}
+
 // (normals, kernel) for every kernel build this CPU runs.
 std::vector<std::pair<bool, CpuKernel>> every_kernel_with_and_without_normals() {
   std::vector<std::pair<bool, CpuKernel>> cases;
@@ -88,11 +99,8 @@ TEST(FastSkinner, MorphSkinAndRigidMeshesMatchTheReference) {
       skinner.start(poses, out);
       skinner.wait();
       for (size_t f = 0; f < poses.size(); ++f) {
-        const Agreement a = compare(scene, poses[f], out[f]);
-        EXPECT_LE(a.position, 1e-6) << "frame " << f;
-        if (normals) {
-          EXPECT_LE(a.normal, 1e-5) << "frame " << f;
-        }
+        SCOPED_TRACE(fmt::format("frame {}", f));
+        expect_like_reference(scene, poses[f], out[f], normals);
       }
     }
   }
@@ -135,9 +143,7 @@ TEST(FastSkinner, NormalsUnderScaledJointsMatchTheReference) {
       std::vector<FrameVertices> out;
       skinner.start(poses, out);
       skinner.wait();
-      const Agreement a = compare(scene, pose, out[0]);
-      EXPECT_LE(a.position, 1e-6);
-      EXPECT_LE(a.normal, 1e-5);
+      expect_like_reference(scene, pose, out[0], /*normals=*/true);
     }
 }
 
@@ -178,6 +184,20 @@ TogetherAndAlone skin_together_and_alone(FastSkinner& skinner, const std::vector
   return out;
 }
 
+// Every frame skinned together with the others has the bits of the same frame skinned alone, and
+// is within the tests' bounds of the reference.
+void expect_together_as_alone(const Scene& scene, const std::vector<Pose>& poses,
+                              const TogetherAndAlone& frames, bool normals) {
+  ASSERT_EQ(frames.together.size(), poses.size());
+  ASSERT_EQ(frames.alone.size(), poses.size());
+  for (size_t f = 0; f < poses.size(); ++f) {
+    SCOPED_TRACE(fmt::format("frame {}", f));
+    EXPECT_TRUE(frames.together[f].positions == frames.alone[f].positions);
+    EXPECT_TRUE(frames.together[f].normals == frames.alone[f].normals);
+    expect_like_reference(scene, poses[f], frames.together[f], normals);
+  }
+}
+
 // Two consecutive frames that morph alike are skinned in one pass (their shared inputs read once);
 // the rest one at a time. Either way each frame must be what skinning it alone gives, bit for
 // bit, and the reference's within 1e-6: a pass that mixed up the frames' palettes or outputs, or
@@ -201,18 +221,7 @@ TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAlone) {
   for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
     SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
     FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
-    const auto [together, alone] = skin_together_and_alone(skinner, poses);
-    ASSERT_EQ(together.size(), poses.size());
-    for (size_t f = 0; f < poses.size(); ++f) {
-      SCOPED_TRACE(fmt::format("frame {}", f));
-      EXPECT_EQ(together[f].positions, alone[f].positions);
-      EXPECT_EQ(together[f].normals, alone[f].normals);
-      const Agreement a = compare(scene, poses[f], together[f]);
-      EXPECT_LE(a.position, 1e-6);
-      if (normals) {
-        EXPECT_LE(a.normal, 1e-5);
-      }
-    }
+    expect_together_as_alone(scene, poses, skin_together_and_alone(skinner, poses), normals);
   }
 }
 
@@ -331,11 +340,8 @@ TEST(FastSkinner, ThePoolsSizeDoesNotChangeTheResult) {
       if (threads == 1) {
         first = out;
         for (size_t f = 0; f < poses.size(); f += 7) {
-          const Agreement a = compare(scene, poses[f], out[f]);
-          EXPECT_LE(a.position, 1e-6);
-          if (normals) {
-            EXPECT_LE(a.normal, 1e-5);
-          }
+          SCOPED_TRACE(fmt::format("frame {}", f));
+          expect_like_reference(scene, poses[f], out[f], normals);
         }
         continue;
       }
@@ -368,18 +374,7 @@ TEST(FastSkinner, FourVerticesStoredTogetherEqualVerticesStoredOneByOne) {
   for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
     SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
     FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
-    const auto [together, alone] = skin_together_and_alone(skinner, poses);
-    ASSERT_EQ(together.size(), poses.size());
-    for (size_t f = 0; f < poses.size(); ++f) {
-      SCOPED_TRACE(fmt::format("frame {}", f));
-      EXPECT_TRUE(together[f].positions == alone[f].positions);
-      EXPECT_TRUE(together[f].normals == alone[f].normals);
-      const Agreement a = compare(scene, poses[f], together[f]);
-      EXPECT_LE(a.position, 1e-6);
-      if (normals) {
-        EXPECT_LE(a.normal, 1e-5);
-      }
-    }
+    expect_together_as_alone(scene, poses, skin_together_and_alone(skinner, poses), normals);
   }
 }
 
