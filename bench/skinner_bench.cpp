@@ -2,8 +2,8 @@
 // the CPU reference, the fast CPU skinner on 1 and 2 threads, and the GPU path (submit + readback;
 // llvmpipe where there is no GPU). Nothing is written: vertex x frames per second of skinning
 // alone, on BrainStem (34,159 vertices, as the asset binds them) and on the generated sheet of a
-// million vertices with 1, 4 or 8 influences each, with and without normals, and on a
-// 40,000-vertex one with 4.
+// million vertices with 1, 4 or 8 influences each, with and without normals, on a 40,000-vertex
+// one with 4, and on the million-vertex one with an animated morph target.
 //   build/bench/skinner_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -131,6 +131,13 @@ void BM_Sheet40k(benchmark::State& state, Path path) {
   skin(state, scenes.at(influences), path, state.range(1) != 0, 8);
 }
 
+// The 1 M sheet with 4 influences, its morph weight animated (generated_scene's `morphed`): every
+// frame is morphed anew and skinned alone, as for a character whose face or muscles move.
+void BM_Morphed(benchmark::State& state, Path path) {
+  static const Scene scene = generated_scene(4, 1000, true);
+  skin(state, scene, path, state.range(0) != 0, 4);
+}
+
 #define SKINNER_CASES(name, path)             \
   BENCHMARK_CAPTURE(BM_BrainStem, name, path) \
       ->ArgName("normals")                    \
@@ -148,6 +155,13 @@ void BM_Sheet40k(benchmark::State& state, Path path) {
   BENCHMARK_CAPTURE(BM_Sheet40k, name, path)  \
       ->ArgNames({"influences", "normals"})   \
       ->ArgsProduct({{4}, {0, 1}})            \
+      ->Unit(benchmark::kMillisecond)         \
+      ->MinTime(0.5)                          \
+      ->UseRealTime();                        \
+  BENCHMARK_CAPTURE(BM_Morphed, name, path)   \
+      ->ArgName("normals")                    \
+      ->Arg(0)                                \
+      ->Arg(1)                                \
       ->Unit(benchmark::kMillisecond)         \
       ->MinTime(0.5)                          \
       ->UseRealTime()

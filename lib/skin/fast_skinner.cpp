@@ -773,18 +773,31 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
   const float* positions = p.positions.data() + at;
   const float* normals = p.normals.empty() ? nullptr : p.normals.data() + at;
   const auto& active = inputs[0].targets[chunk.mesh];
-  if (!active.empty()) {
-    morphed_positions.assign(positions, positions + n + kPadding);  // with the padding
-    if (normals) morphed_normals.assign(normals, normals + n + kPadding);
+  // `base` (n floats and the padding) plus the active targets' weighted deltas of one kind, into
+  // `out`. The first target with deltas adds them as it copies: a copy first, then a pass per
+  // target, spent a tenth of a morphed frame's time in the copy alone (perf, BM_Morphed).
+  const auto morph = [&](const float* base, std::vector<float> Prepared::Target::*deltas,
+                         std::vector<float>& out) {
+    out.resize(n + kPadding);
+    float* const to = out.data();
+    bool copied = false;
     for (const auto& [t, w] : active) {
-      const Prepared::Target& target = p.targets[t];
-      if (!target.positions.empty())
-        for (std::size_t i = 0; i < n; ++i) morphed_positions[i] += w * target.positions[at + i];
-      if (normals && !target.normals.empty())
-        for (std::size_t i = 0; i < n; ++i) morphed_normals[i] += w * target.normals[at + i];
+      const std::vector<float>& d = p.targets[t].*deltas;
+      if (d.empty()) continue;
+      const float* const from = copied ? to : base;
+      for (std::size_t i = 0; i < n; ++i) to[i] = from[i] + w * d[at + i];
+      copied = true;
     }
+    if (!copied) std::copy(base, base + n, to);
+    std::copy(base + n, base + n + kPadding, to + n);
+  };
+  if (!active.empty()) {
+    morph(positions, &Prepared::Target::positions, morphed_positions);
     positions = morphed_positions.data();
-    if (normals) normals = morphed_normals.data();
+    if (normals) {
+      morph(normals, &Prepared::Target::normals, morphed_normals);
+      normals = morphed_normals.data();
+    }
   }
   const std::size_t slot = palette_slot(chunk.mesh);
   for (const Prepared::Group& group : p.groups) {
