@@ -82,14 +82,13 @@ bool similarities_of_one_scale(const std::vector<glm::dmat4>& skin) {
 }
 
 // Frames a span skins at once: a task's frames share a chunk's inputs, so that two frames per
-// pass read each vertex's joints, weights and position once for both (loads were the loop's
-// bound: 18 per vertex at 4 influences, 13 per vertex and frame for two; perf annotate), and
-// transform both in eight-lane vectors (kPairEntry).
+// pass read each vertex's joints, weights and (unless morphed apart) position once for both
+// (loads were the loop's bound: 18 per vertex at 4 influences, 13 per vertex and frame for two;
+// perf annotate), and transform both in eight-lane vectors (kPairEntry).
 constexpr int kFramesAtOnce = 2;
 
-// What one chunk of one group needs, for `frames` (1 or kFramesAtOnce) frames that share the
-// chunk's (unmorphed or equally morphed) positions and normals. Vertices are in prepared order;
-// `outputs` maps them back.
+// What one chunk of one group needs, for `frames` (1 or kFramesAtOnce) frames. Vertices are in
+// prepared order; `outputs` maps them back.
 struct Span {
   int frames;
   // The frame's palette (kEntry floats a joint), or for two frames both interleaved (kPairEntry).
@@ -99,9 +98,11 @@ struct Span {
   // instructions less per influence than a 16-bit joint index: perf annotate); twice that in a
   // pair palette, which the addressing scales for free.
   const std::uint32_t* entries;
-  const float* weights;    // `influences` per vertex
-  const float* positions;  // 3 per vertex
-  const float* normals;    // 3 per vertex, or null
+  const float* weights;  // `influences` per vertex
+  // Per frame, 3 per vertex (normals: or null). A pair's frames share one array unless their
+  // morph weights differ.
+  const float* positions[kFramesAtOnce];
+  const float* normals[kFramesAtOnce];
   // Every frame's palette joints are similarities of one scale, so that each normal matrix is
   // the skin matrix over that scale squared: normals then come from the blended skin matrix.
   bool normals_from_skin;
@@ -142,8 +143,8 @@ inline __attribute__((always_inline)) Float8 load8(const float* p) {
 // has no such builtin and needs none: it contracts within one expression only
 // (-ffp-contract=on), and this product is an expression of its own.
 // One template for the eight-lane blends and the four-lane transforms of single frames.
-template <typename Vector>
-inline __attribute__((always_inline)) Vector scaled(const Vector& v, float w) {
+template <typename Vector, typename Weight>
+inline __attribute__((always_inline)) Vector scaled(const Vector& v, Weight w) {
 #if __has_builtin(__builtin_assoc_barrier)
   return __builtin_assoc_barrier(v * w);
 #else
@@ -233,8 +234,8 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
   // Locals, not s's members, in the loops: the output stores could alias s as far as the
   // compiler knows, and it reloaded every pointer after each of them.
   const std::uint32_t* const outputs = s.outputs;
-  const float* const normals = s.normals;
-  const float* const positions = s.positions;
+  const float* const normals = s.normals[0];
+  const float* const positions = s.positions[0];
   const float* const palette = s.palette;
   glm::vec3* const out_positions = s.out_positions[0];
   glm::vec3* const out_normals = s.out_normals[0];
@@ -319,16 +320,27 @@ inline __attribute__((always_inline)) void store_piece(const Float8& u, const Fl
   std::memcpy(reinterpret_cast<char*>(out1) + 16 * k, &hi, sizeof hi);
 }
 
+// Four floats from `a` in the low half and four from `b` in the high: one vertex's (x, y, z) of
+// two frames morphed apart (the arrays end in kPadding floats).
+inline __attribute__((always_inline)) Float8 both(const float* a, const float* b) {
+  Float4 lo, hi;
+  std::memcpy(&lo, a, sizeof lo);
+  std::memcpy(&hi, b, sizeof hi);
+  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+}
+
 // skin_span for two frames at once on their interleaved palette (kPairEntry): every vector holds
 // one column of both frames, so each transform is three eight-lane multiply-adds for the two
 // frames, where two single frames take three four-lane ones each and two lane shuffles. Per lane
 // the same operations in the same order as skin_span, so each frame's bits are those of skinning
-// it alone (tested).
-template <int K, Normals kNormals>
+// it alone (tested). kApart: each frame has its own morphed positions and normals.
+template <int K, Normals kNormals, bool kApart>
 inline __attribute__((always_inline)) void skin_pair(const Span& s) {
   const std::uint32_t* const outputs = s.outputs;
-  const float* const normals = s.normals;
-  const float* const positions = s.positions;
+  const float* const normals = s.normals[0];
+  const float* const positions = s.positions[0];
+  const float* const normals1 = s.normals[1];
+  const float* const positions1 = s.positions[1];
   const float* const palette = s.palette;
   const std::uint32_t* const span_entries = s.entries;
   const float* const span_weights = s.weights;
@@ -368,16 +380,34 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
       // loop is bound by its loads. With the broadcasts from memory the 4-influence case was 4-11 %
       // slower than as two single frames, this way 4-6 % faster; 8 influences 6-14 %; with
       // normals the two ways measure the same (bench/PERFORMANCE.md).
-      const Float8 xyz = load8(positions + 3 * i);
-      Float8 p = m[3] + m[0] * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0, 0, 0, 0, 0);
-      p += m[1] * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1, 1, 1, 1, 1);
-      p += m[2] * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2, 2, 2, 2, 2);
+      Float8 p;
+      if constexpr (kApart) {
+        // Frame 0's (x, y, z) in the low half, frame 1's in the high: in-lane broadcasts.
+        const Float8 xyz = both(positions + 3 * i, positions1 + 3 * i);
+        p = m[3] + m[0] * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0, 4, 4, 4, 4);
+        p += m[1] * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1, 5, 5, 5, 5);
+        p += m[2] * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2, 6, 6, 6, 6);
+      } else {
+        const Float8 xyz = load8(positions + 3 * i);
+        p = m[3] + m[0] * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0, 0, 0, 0, 0);
+        p += m[1] * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1, 1, 1, 1, 1);
+        p += m[2] * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2, 2, 2, 2, 2);
+      }
       if constexpr (kNormals != kNone) {
-        const float* n = normals + 3 * i;
         const Float8* columns = kNormals == kOwnMatrix ? nm : m;
-        Float8 r = scaled(columns[0], n[0]);  // the first product rounded, as transform_direction's
-        r += columns[1] * n[1];
-        r += columns[2] * n[2];
+        Float8 r;
+        if constexpr (kApart) {
+          const Float8 n = both(normals + 3 * i, normals1 + 3 * i);
+          // The first product rounded, as transform_direction's.
+          r = scaled(columns[0], __builtin_shufflevector(n, n, 0, 0, 0, 0, 4, 4, 4, 4));
+          r += columns[1] * __builtin_shufflevector(n, n, 1, 1, 1, 1, 5, 5, 5, 5);
+          r += columns[2] * __builtin_shufflevector(n, n, 2, 2, 2, 2, 6, 6, 6, 6);
+        } else {
+          const float* n = normals + 3 * i;
+          r = scaled(columns[0], n[0]);  // the first product rounded, as transform_direction's
+          r += columns[1] * n[1];
+          r += columns[2] * n[2];
+        }
         unnormalized[i - block] = r;
       }
       return p;
@@ -431,73 +461,96 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
   }
 }
 
-template <int K, Normals kNormals>
+// kApart: a pair whose frames each have their own morphed vertices (skin_pair).
+template <int K, Normals kNormals, bool kApart>
 inline __attribute__((always_inline)) void skin_frames(const Span& s) {
-  if (s.frames == kFramesAtOnce) return skin_pair<K, kNormals>(s);
-  skin_span<K, kNormals>(s);
+  if constexpr (kApart) {
+    skin_pair<K, kNormals, true>(s);
+  } else if (s.frames == kFramesAtOnce) {
+    skin_pair<K, kNormals, false>(s);
+  } else {
+    skin_span<K, kNormals>(s);
+  }
 }
 
-template <Normals kNormals>
+template <Normals kNormals, bool kApart>
 inline __attribute__((always_inline)) void skin_group(int influences, const Span& s) {
   switch (influences) {
     case 1:
-      return skin_frames<1, kNormals>(s);
+      return skin_frames<1, kNormals, kApart>(s);
     case 2:
-      return skin_frames<2, kNormals>(s);
+      return skin_frames<2, kNormals, kApart>(s);
     case 3:
-      return skin_frames<3, kNormals>(s);
+      return skin_frames<3, kNormals, kApart>(s);
     case 4:
-      return skin_frames<4, kNormals>(s);
+      return skin_frames<4, kNormals, kApart>(s);
     case 5:
-      return skin_frames<5, kNormals>(s);
+      return skin_frames<5, kNormals, kApart>(s);
     case 6:
-      return skin_frames<6, kNormals>(s);
+      return skin_frames<6, kNormals, kApart>(s);
     case 7:
-      return skin_frames<7, kNormals>(s);
+      return skin_frames<7, kNormals, kApart>(s);
     default:
-      return skin_frames<8, kNormals>(s);
+      return skin_frames<8, kNormals, kApart>(s);
   }
 }
 
 // Picks the normals mode and the influence count's loop for one span.
+template <bool kApart>
 inline __attribute__((always_inline)) void skin_any(int influences, bool normals, const Span& s) {
-  if (!normals || !s.normals) {
-    skin_group<kNone>(influences, s);
+  if (!normals || !s.normals[0]) {
+    skin_group<kNone, kApart>(influences, s);
     if (normals)  // the mesh has none: zero, as FrameVertices says
       for (int f = 0; f < s.frames; ++f)
         for (std::size_t i = 0; i < s.count; ++i)
           at(s.out_normals[f], s.outputs[i]) = glm::vec3(0.0f);
   } else if (s.normals_from_skin && influences > 1)
-    skin_group<kFromSkin>(influences, s);
+    skin_group<kFromSkin, kApart>(influences, s);
   else  // one influence: the normal matrix costs one more load, not a blend
-    skin_group<kOwnMatrix>(influences, s);
+    skin_group<kOwnMatrix, kApart>(influences, s);
 }
 
-// The entry points per span, one per CpuKernel: the same code compiled for AVX-512, AVX2 + FMA
-// and baseline x86-64. Called per span, never per vertex. Picked by the caller rather than by
-// GCC's target_clones, so that a test can run each build the CPU supports against the reference
-// (a CPU runs only its best one otherwise, and the AVX2 hosts before 2026-12-21 never ran the
-// AVX-512 build).
+// The entry points per span, two per CpuKernel: the same code compiled for AVX-512, AVX2 + FMA
+// and baseline x86-64, for spans whose frames share their vertices (skin_kernel_*) and for pairs
+// morphed apart (skin_apart_*). Called per span, never per vertex. Picked by the caller rather
+// than by GCC's target_clones, so that a test can run each build the CPU supports against the
+// reference (a CPU runs only its best one otherwise, and the AVX2 hosts before 2026-12-21 never
+// ran the AVX-512 build). The pairs morphed apart have functions of their own: inlined beside the
+// others, they changed GCC's register allocation there, and BrainStem (no morph targets) lost
+// 5-10 % to positions broadcast through the stack.
 __attribute__((target("arch=x86-64-v4"))) void skin_kernel_avx512(int influences, bool normals,
                                                                   const Span& s) {
-  skin_any(influences, normals, s);
+  skin_any<false>(influences, normals, s);
+}
+__attribute__((target("arch=x86-64-v4"))) void skin_apart_avx512(int influences, bool normals,
+                                                                 const Span& s) {
+  skin_any<true>(influences, normals, s);
 }
 __attribute__((target("arch=x86-64-v3"))) void skin_kernel_avx2(int influences, bool normals,
                                                                 const Span& s) {
-  skin_any(influences, normals, s);
+  skin_any<false>(influences, normals, s);
+}
+__attribute__((target("arch=x86-64-v3"))) void skin_apart_avx2(int influences, bool normals,
+                                                               const Span& s) {
+  skin_any<true>(influences, normals, s);
 }
 void skin_kernel_baseline(int influences, bool normals, const Span& s) {
-  skin_any(influences, normals, s);
+  skin_any<false>(influences, normals, s);
+}
+void skin_apart_baseline(int influences, bool normals, const Span& s) {
+  skin_any<true>(influences, normals, s);
 }
 
 void skin_kernel(CpuKernel kernel, int influences, bool normals, const Span& s) {
+  const bool apart = s.frames == kFramesAtOnce &&
+                     (s.positions[0] != s.positions[1] || s.normals[0] != s.normals[1]);
   switch (kernel) {
     case CpuKernel::kAvx512:
-      return skin_kernel_avx512(influences, normals, s);
+      return (apart ? skin_apart_avx512 : skin_kernel_avx512)(influences, normals, s);
     case CpuKernel::kAvx2:
-      return skin_kernel_avx2(influences, normals, s);
+      return (apart ? skin_apart_avx2 : skin_kernel_avx2)(influences, normals, s);
     case CpuKernel::kBaseline:
-      return skin_kernel_baseline(influences, normals, s);
+      return (apart ? skin_apart_baseline : skin_kernel_baseline)(influences, normals, s);
   }
 }
 
@@ -744,9 +797,8 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
         const std::size_t last_frame = std::min(frames, first_frame + kFramesPerTask);
         MorphScratch scratch;  // reused across the task's frames
         for (std::size_t f = first_frame; f < last_frame;) {
-          const int count = f + 1 < last_frame && same_vertices(chunk, inputs_[f], inputs_[f + 1])
-                                ? kFramesAtOnce
-                                : 1;
+          const int count =
+              f + 1 < last_frame && pairable(chunk, inputs_[f], inputs_[f + 1]) ? kFramesAtOnce : 1;
           skin_chunk(chunk, &inputs_[f], &out[f], count, scratch);
           f += static_cast<std::size_t>(count);
         }
@@ -754,30 +806,24 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
       runs * chunks);
 }
 
-bool FastSkinner::same_vertices(const Chunk& chunk, const FrameInput& a,
-                                const FrameInput& b) const {
+bool FastSkinner::pairable(const Chunk& chunk, const FrameInput& a, const FrameInput& b) const {
   const std::size_t slot = palette_slot(chunk.mesh);
-  return a.targets[chunk.mesh] == b.targets[chunk.mesh] &&
-         a.normals_from_skin[slot] == b.normals_from_skin[slot];
+  return a.normals_from_skin[slot] == b.normals_from_skin[slot];
 }
 
 void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, FrameVertices* frames,
                              int count, MorphScratch& scratch) const {
   const Prepared& p = meshes_[chunk.mesh];
-  // Morph first (SPEC.md): this chunk's positions and normals plus the active deltas, the same
-  // for each of the `count` frames (same_vertices).
-  // Pointers to the chunk's first prepared vertex.
-  std::vector<float>& morphed_positions = scratch.positions;
-  std::vector<float>& morphed_normals = scratch.normals;
+  // Morph first (SPEC.md): per frame, this chunk's positions and normals plus the frame's active
+  // deltas, as pointers to the chunk's first prepared vertex. A pass's second frame shares the
+  // first one's arrays when their morph weights are equal: the kernel then loads each vertex once
+  // for both.
   const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
-  const float* positions = p.positions.data() + at;
-  const float* normals = p.normals.empty() ? nullptr : p.normals.data() + at;
-  const auto& active = inputs[0].targets[chunk.mesh];
-  // `base` (n floats and the padding) plus the active targets' weighted deltas of one kind, into
-  // `out`. The first target with deltas adds them as it copies: a copy first, then a pass per
-  // target, spent a tenth of a morphed frame's time in the copy alone (perf, BM_Morphed).
-  const auto morph = [&](const float* base, std::vector<float> Prepared::Target::*deltas,
-                         std::vector<float>& out) {
+  // `base` (n floats and the padding) plus the `active` targets' weighted deltas of one kind,
+  // into `out`. The first target with deltas adds them as it copies: a copy first, then a pass
+  // per target, spent a tenth of a morphed frame's time in the copy alone (perf, BM_Morphed).
+  const auto morph = [&](const std::vector<std::pair<int, float>>& active, const float* base,
+                         std::vector<float> Prepared::Target::*deltas, std::vector<float>& out) {
     out.resize(n + kPadding);
     float* const to = out.data();
     bool copied = false;
@@ -790,14 +836,22 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
     }
     if (!copied) std::copy(base, base + n, to);
     std::copy(base + n, base + n + kPadding, to + n);
+    return to;
   };
-  if (!active.empty()) {
-    morph(positions, &Prepared::Target::positions, morphed_positions);
-    positions = morphed_positions.data();
-    if (normals) {
-      morph(normals, &Prepared::Target::normals, morphed_normals);
-      normals = morphed_normals.data();
+  const float* positions[kFramesAtOnce] = {};
+  const float* normals[kFramesAtOnce] = {};
+  for (int f = 0; f < count; ++f) {
+    const auto& active = inputs[f].targets[chunk.mesh];
+    if (f > 0 && active == inputs[0].targets[chunk.mesh]) {
+      positions[f] = positions[0], normals[f] = normals[0];
+      continue;
     }
+    positions[f] = p.positions.data() + at;
+    normals[f] = p.normals.empty() ? nullptr : p.normals.data() + at;
+    if (active.empty()) continue;
+    positions[f] = morph(active, positions[f], &Prepared::Target::positions, scratch.positions[f]);
+    if (normals[f])
+      normals[f] = morph(active, normals[f], &Prepared::Target::normals, scratch.normals[f]);
   }
   const std::size_t slot = palette_slot(chunk.mesh);
   for (const Prepared::Group& group : p.groups) {
@@ -810,13 +864,13 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
     span.palette = count == kFramesAtOnce ? inputs[0].pair_palettes[slot].data()
                                           : inputs[0].palettes[slot].data();
     for (int f = 0; f < count; ++f) {
+      span.positions[f] = positions[f] + 3 * (begin - chunk.begin);
+      span.normals[f] = normals[f] ? normals[f] + 3 * (begin - chunk.begin) : nullptr;
       span.out_positions[f] = frames[f].positions.data() + p.first;
       span.out_normals[f] = normals_ ? frames[f].normals.data() + p.first : nullptr;
     }
     span.entries = group.entries.data() + k * (begin - group.begin);
     span.weights = group.weights.data() + k * (begin - group.begin);
-    span.positions = positions + 3 * (begin - chunk.begin);
-    span.normals = normals ? normals + 3 * (begin - chunk.begin) : nullptr;
     span.normals_from_skin = inputs[0].normals_from_skin[slot] != 0;
     span.outputs = p.outputs.data() + begin;
     span.count = end - begin;

@@ -10,8 +10,9 @@
 // multiply-adds, which GCC vectorizes
 // (two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline and picked
 // at run time: CpuKernel); vertex chunks and runs of frames are spread over a thread pool, and
-// two consecutive frames that morph alike share one pass over a chunk's inputs, on a palette
-// that interleaves the two frames' matrices so that each vector holds a column of both.
+// two consecutive frames share one pass over a chunk's inputs, on a palette that interleaves the
+// two frames' matrices so that each vector holds a column of both (frames whose morph weights
+// differ each on their own morphed copy of the chunk's vertices).
 #pragma once
 
 #include <cstdint>
@@ -85,17 +86,17 @@ class FastSkinner {
     std::vector<std::vector<std::pair<int, float>>> targets;
   };
   std::vector<FrameInput> inputs_;
-  // A task's morphed copies of a chunk's positions and normals, kept for its frames. Not
-  // thread_local: a thread_local vector's first use registers its destructor under the dynamic
-  // loader's lock, and a render's camera pass then waited for all of the image codec's dlopen()
-  // on another thread (0.3-0.4 s: render_sequence.cpp).
+  // A task's morphed copies of a chunk's positions and normals, one set per frame of a pass,
+  // kept for its frames. Not thread_local: a thread_local vector's first use registers its
+  // destructor under the dynamic loader's lock, and a render's camera pass then waited for all
+  // of the image codec's dlopen() on another thread (0.3-0.4 s: render_sequence.cpp).
   struct MorphScratch {
-    std::vector<float> positions, normals;
+    std::vector<float> positions[2], normals[2];
   };
-  // Whether frames `a` and `b` morph `chunk` alike and take its normals the same way, so that
-  // one pass skins both.
-  bool same_vertices(const Chunk& chunk, const FrameInput& a, const FrameInput& b) const;
-  // Skins one chunk for `count` consecutive frames (1, or 2 when same_vertices holds): inputs[f]
+  // Whether frames `a` and `b` take `chunk`'s normals the same way, so that one pass skins both
+  // (each on its own morphed vertices where their morph weights differ).
+  bool pairable(const Chunk& chunk, const FrameInput& a, const FrameInput& b) const;
+  // Skins one chunk for `count` consecutive frames (1, or 2 when pairable holds): inputs[f]
   // into frames[f].
   void skin_chunk(const Chunk& chunk, const FrameInput* inputs, FrameVertices* frames, int count,
                   MorphScratch& scratch) const;

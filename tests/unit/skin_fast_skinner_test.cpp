@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
@@ -198,11 +199,12 @@ void expect_together_as_alone(const Scene& scene, const std::vector<Pose>& poses
   }
 }
 
-// Two consecutive frames that morph alike are skinned in one pass (their shared inputs read once);
-// the rest one at a time. Either way each frame must be what skinning it alone gives, bit for
-// bit, and the reference's within 1e-6: a pass that mixed up the frames' palettes or outputs, or
-// paired frames whose morph weights differ, fails here. The poses: 0 and 1 morph differently
-// (not paired), 2 and 3 alike (paired, morphed), 4 and 5 not at all (paired), 6 alone at the end.
+// Two consecutive frames are skinned in one pass (their shared inputs read once), each on its own
+// morphed vertices where their morph weights differ; a last odd frame alone. Either way each
+// frame must be what skinning it alone gives, bit for bit, and the reference's within 1e-6: a
+// pass that mixed up the frames' palettes, morphed vertices or outputs fails here. The poses: 0
+// and 1 morph differently (paired apart), 2 and 3 alike (paired, one morphed copy), 4 and 5 not
+// at all (paired), 6 alone at the end.
 TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAlone) {
   const Scene scene = morph_skin_scene();
   std::vector<Pose> poses;
@@ -371,6 +373,48 @@ TEST(FastSkinner, FourVerticesStoredTogetherEqualVerticesStoredOneByOne) {
   std::vector<Pose> poses;
   for (int f = 0; f < 5; ++f) poses.push_back(sample_clip(scene, scene.clips[0], 0.1 + 0.2 * f));
   ThreadPool pool(3);  // 10,000 vertices in 1024-vertex chunks, which cut runs
+  for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
+    SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
+    FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
+    expect_together_as_alone(scene, poses, skin_together_and_alone(skinner, poses), normals);
+  }
+}
+
+// The sheet with one morph target, a bulge of its positions and a tilt of its normals, whose
+// weight the clip takes from 0 to 1: no two frames of the clip share their morphed vertices.
+Scene with_animated_morph(Scene scene) {
+  Mesh& mesh = scene.meshes[0];
+  MorphTarget bulge;
+  bulge.name = "bulge";
+  for (const glm::vec3& p : mesh.positions) {
+    const float bump = std::sin(3.0f * p.x) * std::sin(p.y);
+    bulge.position_deltas.emplace_back(0.1f * bump, 0.0f, 0.5f * bump);
+    bulge.normal_deltas.emplace_back(0.3f * bump, -0.2f * bump, 0.0f);
+  }
+  mesh.targets.push_back(std::move(bulge));
+  Node node;  // instances the sheet and carries its morph weight
+  node.name = "sheet";
+  node.weights = {0.0f};
+  mesh.node = static_cast<int>(scene.nodes.size());
+  scene.nodes.push_back(node);
+  Channel channel;
+  channel.node = mesh.node;
+  channel.path = ChannelPath::kWeights;
+  channel.times = {0.0f, 1.0f};
+  channel.targets = 1;
+  channel.weights = {0.0f, 1.0f};
+  scene.clips[0].channels.push_back(channel);
+  return scene;
+}
+
+// Two frames whose morph weights differ are skinned in one pass too, each on its own morphed
+// vertices (fast_skinner.cpp, skin_pair's kApart): every frame must still be what skinning it
+// alone gives, bit for bit, positions and normals, on groups of every influence count.
+TEST(FastSkinner, FramesMorphedApartSkinnedInPairsEqualFramesSkinnedAlone) {
+  const Scene scene = with_animated_morph(bending_sheet(60, influences_in_runs));
+  std::vector<Pose> poses;
+  for (int f = 0; f < 5; ++f) poses.push_back(sample_clip(scene, scene.clips[0], 0.1 + 0.2 * f));
+  ThreadPool pool(2);
   for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
     SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
     FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
