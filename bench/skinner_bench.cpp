@@ -138,33 +138,26 @@ void BM_Morphed(benchmark::State& state, Path path) {
   skin(state, scene, path, state.range(0) != 0, 4);
 }
 
-#define SKINNER_CASES(name, path)             \
-  BENCHMARK_CAPTURE(BM_BrainStem, name, path) \
-      ->ArgName("normals")                    \
-      ->Arg(0)                                \
-      ->Arg(1)                                \
-      ->Unit(benchmark::kMillisecond)         \
-      ->MinTime(0.5)                          \
-      ->UseRealTime();                        \
-  BENCHMARK_CAPTURE(BM_Generated, name, path) \
-      ->ArgNames({"influences", "normals"})   \
-      ->ArgsProduct({{1, 4, 8}, {0, 1}})      \
-      ->Unit(benchmark::kMillisecond)         \
-      ->MinTime(0.5)                          \
-      ->UseRealTime();                        \
-  BENCHMARK_CAPTURE(BM_Sheet40k, name, path)  \
-      ->ArgNames({"influences", "normals"})   \
-      ->ArgsProduct({{4}, {0, 1}})            \
-      ->Unit(benchmark::kMillisecond)         \
-      ->MinTime(0.5)                          \
-      ->UseRealTime();                        \
-  BENCHMARK_CAPTURE(BM_Morphed, name, path)   \
-      ->ArgName("normals")                    \
-      ->Arg(0)                                \
-      ->Arg(1)                                \
-      ->Unit(benchmark::kMillisecond)         \
-      ->MinTime(0.5)                          \
-      ->UseRealTime()
+// Every case's timing: milliseconds of wall time, at least half a second of iterations.
+void timed(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMillisecond)->MinTime(0.5)->UseRealTime();
+}
+// With and without normals.
+void normals_cases(benchmark::internal::Benchmark* b) {
+  b->ArgName("normals")->Arg(0)->Arg(1)->Apply(timed);
+}
+
+#define SKINNER_CASES(name, path)                                    \
+  BENCHMARK_CAPTURE(BM_BrainStem, name, path)->Apply(normals_cases); \
+  BENCHMARK_CAPTURE(BM_Generated, name, path)                        \
+      ->ArgNames({"influences", "normals"})                          \
+      ->ArgsProduct({{1, 4, 8}, {0, 1}})                             \
+      ->Apply(timed);                                                \
+  BENCHMARK_CAPTURE(BM_Sheet40k, name, path)                         \
+      ->ArgNames({"influences", "normals"})                          \
+      ->ArgsProduct({{4}, {0, 1}})                                   \
+      ->Apply(timed);                                                \
+  BENCHMARK_CAPTURE(BM_Morphed, name, path)->Apply(normals_cases)
 
 SKINNER_CASES(reference, Path::kReference);
 SKINNER_CASES(fast_1_thread, Path::kFast1);

@@ -329,6 +329,16 @@ inline __attribute__((always_inline)) Float8 both(const float* a, const float* b
   return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
+// Coordinate c of a vertex for both frames of a pass: lane c of the low half in all eight lanes,
+// or with kApart (each half loaded from its own frame's array by `both`) lane c of each half
+// across that half, a shuffle within the halves.
+template <int c, bool kApart>
+inline __attribute__((always_inline)) Float8 spread(const Float8& v) {
+  if constexpr (kApart)
+    return __builtin_shufflevector(v, v, c, c, c, c, c + 4, c + 4, c + 4, c + 4);
+  return __builtin_shufflevector(v, v, c, c, c, c, c, c, c, c);
+}
+
 // skin_span for two frames at once on their interleaved palette (kPairEntry): every vector holds
 // one column of both frames, so each transform is three eight-lane multiply-adds for the two
 // frames, where two single frames take three four-lane ones each and two lane shuffles. Per lane
@@ -380,28 +390,20 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
       // loop is bound by its loads. With the broadcasts from memory the 4-influence case was 4-11 %
       // slower than as two single frames, this way 4-6 % faster; 8 influences 6-14 %; with
       // normals the two ways measure the same (bench/PERFORMANCE.md).
-      Float8 p;
-      if constexpr (kApart) {
-        // Frame 0's (x, y, z) in the low half, frame 1's in the high: in-lane broadcasts.
-        const Float8 xyz = both(positions + 3 * i, positions1 + 3 * i);
-        p = m[3] + m[0] * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0, 4, 4, 4, 4);
-        p += m[1] * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1, 5, 5, 5, 5);
-        p += m[2] * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2, 6, 6, 6, 6);
-      } else {
-        const Float8 xyz = load8(positions + 3 * i);
-        p = m[3] + m[0] * __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0, 0, 0, 0, 0);
-        p += m[1] * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1, 1, 1, 1, 1);
-        p += m[2] * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2, 2, 2, 2, 2);
-      }
+      const Float8 xyz =
+          kApart ? both(positions + 3 * i, positions1 + 3 * i) : load8(positions + 3 * i);
+      Float8 p = m[3] + m[0] * spread<0, kApart>(xyz);
+      p += m[1] * spread<1, kApart>(xyz);
+      p += m[2] * spread<2, kApart>(xyz);
       if constexpr (kNormals != kNone) {
         const Float8* columns = kNormals == kOwnMatrix ? nm : m;
         Float8 r;
         if constexpr (kApart) {
           const Float8 n = both(normals + 3 * i, normals1 + 3 * i);
           // The first product rounded, as transform_direction's.
-          r = scaled(columns[0], __builtin_shufflevector(n, n, 0, 0, 0, 0, 4, 4, 4, 4));
-          r += columns[1] * __builtin_shufflevector(n, n, 1, 1, 1, 1, 5, 5, 5, 5);
-          r += columns[2] * __builtin_shufflevector(n, n, 2, 2, 2, 2, 6, 6, 6, 6);
+          r = scaled(columns[0], spread<0, true>(n));
+          r += columns[1] * spread<1, true>(n);
+          r += columns[2] * spread<2, true>(n);
         } else {
           const float* n = normals + 3 * i;
           r = scaled(columns[0], n[0]);  // the first product rounded, as transform_direction's
@@ -821,7 +823,7 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
   const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
   // `base` (n floats and the padding) plus the `active` targets' weighted deltas of one kind,
   // into `out`. The first target with deltas adds them as it copies: a copy first, then a pass
-  // per target, spent a tenth of a morphed frame's time in the copy alone (perf, BM_Morphed).
+  // per target, spent 7 % of a morphed frame's time in the copy alone (perf, BM_Morphed).
   const auto morph = [&](const std::vector<std::pair<int, float>>& active, const float* base,
                          std::vector<float> Prepared::Target::*deltas, std::vector<float>& out) {
     out.resize(n + kPadding);
