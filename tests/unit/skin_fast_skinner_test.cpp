@@ -409,7 +409,8 @@ Scene with_animated_morph(Scene scene) {
 
 // Two frames whose morph weights differ are skinned in one pass too, each on its own morphed
 // vertices (fast_skinner.cpp, skin_pair's kApart): every frame must still be what skinning it
-// alone gives, bit for bit, positions and normals, on groups of every influence count.
+// alone gives, bit for bit, positions and normals, on groups of one to four influences in runs of
+// every length.
 TEST(FastSkinner, FramesMorphedApartSkinnedInPairsEqualFramesSkinnedAlone) {
   const Scene scene = with_animated_morph(bending_sheet(60, influences_in_runs));
   std::vector<Pose> poses;
