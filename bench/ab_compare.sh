@@ -2,14 +2,15 @@
 # Two builds of a Google Benchmark program side by side, in alternating pairs: ABBA order
 # (A then B, then B then A, ...), so that a slow spell of the shared machine falls on both.
 # Prints per case the two medians, the two bests, and the median of the per-pair ratios B/A with
-# their range. On the 2-core machines a build compared with a copy of itself scatters by 0.7-1.5
-# in single pairs (bench/PERFORMANCE.md "Loads on Zen 2"), so read the pair ratios' median over
-# eight or more pairs, and run `A A` first to see today's noise.
+# their range. On the 2-core machines a build compared with a copy of itself scattered 0.71-1.35
+# in single pairs and 0.955-1.018 in the median of eight (bench/PERFORMANCE.md "What bounds the
+# 4-influence loop on Zen 2"), so read the median over eight or more pairs, and compare a build
+# with a copy of itself first to see the day's noise.
 #   bench/ab_compare.sh A_BINARY B_BINARY [FILTER] [PAIRS]
 # e.g. cp build-bench/bench/skinner_bench /tmp/before (then rebuild):
 #   bench/ab_compare.sh /tmp/before build-bench/bench/skinner_bench 'Generated/fast_2' 10
 set -euo pipefail
-[ $# -ge 2 ] || { sed -n 2,10p "$0" >&2; exit 2; }
+[ $# -ge 2 ] || { sed -n 2,11p "$0" >&2; exit 2; }
 a=$1 b=$2 filter=${3:-.} pairs=${4:-8}
 for binary in "$a" "$b"; do [ -x "$binary" ] || { echo "$binary: not executable" >&2; exit 2; }; done
 work=$(mktemp -d)
@@ -47,7 +48,8 @@ for name in a:
     if name not in b:
         continue
     ratios = [y / x for x, y in zip(a[name], b[name])]
-    print(f"{name}: median {show(statistics.median(a[name]))} -> {show(statistics.median(b[name]))}, "
-          f"best {show(max(a[name]))} -> {show(max(b[name]))}, pair ratio B/A median {statistics.median(ratios):.3f} "
+    print(f"{name}: median {show(statistics.median(a[name]))} -> "
+          f"{show(statistics.median(b[name]))}, best {show(max(a[name]))} -> {show(max(b[name]))}, "
+          f"pair ratio B/A median {statistics.median(ratios):.3f} "
           f"[{min(ratios):.2f}, {max(ratios):.2f}] over {len(ratios)} pairs")
 EOF
