@@ -10,10 +10,10 @@
 namespace skinbake {
 
 // A side x side vertex sheet (1000: a million vertices) standing along +Y, skinned to a chain of
-// 100 joints that sway. `morphed`: the sheet also has one morph target (a bulge along +Z, its
-// normals tilted) whose weight goes from 0 to 1 over the clip, so that no two frames share their
-// morphed vertices and the fast skinner skins every frame alone.
-inline Scene generated_scene(int influences, int side = 1000, bool morphed = false) {
+// 100 joints that sway. `targets`: the sheet also has that many morph targets (bulges along +Z of
+// different shapes, their normals tilted), every weight going from 0 to a different end over the
+// clip, so that no two frames share their morph weights.
+inline Scene generated_scene(int influences, int side = 1000, int targets = 0) {
   constexpr int kJoints = 100;
   Scene scene;
   scene.source = "generated";
@@ -34,8 +34,8 @@ inline Scene generated_scene(int influences, int side = 1000, bool morphed = fal
   Mesh mesh;
   mesh.name = "sheet";
   mesh.skin = 0;
-  MorphTarget bulge;
-  bulge.name = "bulge";
+  std::vector<MorphTarget> bulges(static_cast<std::size_t>(targets));
+  for (int t = 0; t < targets; ++t) bulges[t].name = "bulge" + std::to_string(t);
   for (int r = 0; r < side; ++r)
     for (int c = 0; c < side; ++c) {
       const float y = 10.0f * r / side;
@@ -48,16 +48,17 @@ inline Scene generated_scene(int influences, int side = 1000, bool morphed = fal
         joints[i] = static_cast<std::uint16_t>(base + i), weights[i] = 1.0f / influences;
       mesh.joints.push_back(joints);
       mesh.weights.push_back(weights);
-      if (!morphed) continue;
-      const float bump = std::sin(3.14159f * c / side) * std::sin(3.14159f * r / side);
-      bulge.position_deltas.emplace_back(0, 0, 0.5f * bump);
-      bulge.normal_deltas.emplace_back(0.1f * bump, 0, 0);
+      for (int t = 0; t < targets; ++t) {
+        const float bump = std::sin(3.14159f * (t + 1) * c / side) * std::sin(3.14159f * r / side);
+        bulges[t].position_deltas.emplace_back(0, 0, 0.5f * bump);
+        bulges[t].normal_deltas.emplace_back(0.1f * bump, 0, 0);
+      }
     }
-  if (morphed) {
-    mesh.targets.push_back(std::move(bulge));
-    Node node;  // instances the sheet, and carries its morph weight
+  if (targets > 0) {
+    mesh.targets = std::move(bulges);
+    Node node;  // instances the sheet, and carries its morph weights
     node.name = "sheet";
-    node.weights = {0.0f};
+    node.weights.assign(static_cast<std::size_t>(targets), 0.0f);
     mesh.node = static_cast<int>(scene.nodes.size());
     scene.nodes.push_back(node);
   }
@@ -74,13 +75,14 @@ inline Scene generated_scene(int influences, int side = 1000, bool morphed = fal
     channel.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
     clip.channels.push_back(channel);
   }
-  if (morphed) {
+  if (targets > 0) {
     Channel channel;
     channel.node = kJoints;
     channel.path = ChannelPath::kWeights;
     channel.times = {0.0f, 1.0f};
-    channel.targets = 1;
-    channel.weights = {0.0f, 1.0f};
+    channel.targets = targets;
+    channel.weights.assign(static_cast<std::size_t>(targets), 0.0f);  // the first key's
+    for (int t = 0; t < targets; ++t) channel.weights.push_back(1.0f / (t + 1));
     clip.channels.push_back(channel);
   }
   scene.clips.push_back(clip);

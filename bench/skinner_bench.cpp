@@ -131,11 +131,14 @@ void BM_Sheet40k(benchmark::State& state, Path path) {
   skin(state, scenes.at(influences), path, state.range(1) != 0, 8);
 }
 
-// The 1 M sheet with 4 influences, its morph weight animated (generated_scene's `morphed`): every
-// frame is morphed anew and skinned alone, as for a character whose face or muscles move.
+// The 1 M sheet with 4 influences and 1 or 8 morph targets, their weights animated
+// (generated_scene's `targets`): every frame is morphed anew, as for a character whose face or
+// muscles move.
 void BM_Morphed(benchmark::State& state, Path path) {
-  static const Scene scene = generated_scene(4, 1000, true);
-  skin(state, scene, path, state.range(0) != 0, 4);
+  static std::map<int, Scene> scenes;
+  const int targets = static_cast<int>(state.range(0));
+  if (!scenes.count(targets)) scenes.emplace(targets, generated_scene(4, 1000, targets));
+  skin(state, scenes.at(targets), path, state.range(1) != 0, 4);
 }
 
 // Every case's timing: milliseconds of wall time, at least half a second of iterations.
@@ -157,7 +160,10 @@ void normals_cases(benchmark::internal::Benchmark* b) {
       ->ArgNames({"influences", "normals"})                          \
       ->ArgsProduct({{4}, {0, 1}})                                   \
       ->Apply(timed);                                                \
-  BENCHMARK_CAPTURE(BM_Morphed, name, path)->Apply(normals_cases)
+  BENCHMARK_CAPTURE(BM_Morphed, name, path)                          \
+      ->ArgNames({"targets", "normals"})                             \
+      ->ArgsProduct({{1, 8}, {0, 1}})                                \
+      ->Apply(timed)
 
 SKINNER_CASES(reference, Path::kReference);
 SKINNER_CASES(fast_1_thread, Path::kFast1);

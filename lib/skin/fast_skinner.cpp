@@ -82,10 +82,27 @@ bool similarities_of_one_scale(const std::vector<glm::dmat4>& skin) {
 }
 
 // Frames a span skins at once: a task's frames share a chunk's inputs, so that two frames per
-// pass read each vertex's joints, weights and (unless morphed apart) position once for both
-// (loads were the loop's bound: 18 per vertex at 4 influences, 13 per vertex and frame for two;
-// perf annotate), and transform both in eight-lane vectors (kPairEntry).
+// pass read each vertex's joints, weights, position and morph deltas once for both (loads were
+// the loop's bound: 18 per vertex at 4 influences, 13 per vertex and frame for two; perf
+// annotate), and transform both in eight-lane vectors (kPairEntry).
 constexpr int kFramesAtOnce = 2;
+
+// One morph target's deltas of one kind (positions or normals) in a span, with its weight in
+// each frame of the pass: the kernel adds weight * delta to each vertex's position (normal) as it
+// loads it (SPEC.md: morphed, then skinned). Each weight fills four lanes, so that one load gives
+// a single frame's (lanes 0-3) or a pair's (frame 0 low, frame 1 high). A target active in one
+// frame of a pair only has weight 0 in the other, which then adds 0 * delta: exactly nothing, as
+// no sum in the kernel is -0 (prepared vertices are never -0: FastSkinner's gather), so that the
+// frame keeps the bits of being skinned alone.
+struct MorphDeltas {
+  alignas(32) float weights[2 * 4];
+  const float* deltas;  // 3 per vertex from the span's first, then kPadding floats
+};
+// A span's targets with deltas of one kind.
+struct Morph {
+  const MorphDeltas* deltas;
+  int count;
+};
 
 // What one chunk of one group needs, for `frames` (1 or kFramesAtOnce) frames. Vertices are in
 // prepared order; `outputs` maps them back.
@@ -99,10 +116,12 @@ struct Span {
   // pair palette, which the addressing scales for free.
   const std::uint32_t* entries;
   const float* weights;  // `influences` per vertex
-  // Per frame, 3 per vertex (normals: or null). A pair's frames share one array unless their
-  // morph weights differ.
-  const float* positions[kFramesAtOnce];
-  const float* normals[kFramesAtOnce];
+  // 3 per vertex, before morphing (normals: or null), then kPadding floats.
+  const float* positions;
+  const float* normals;
+  // The morph targets active in any of the frames, each with deltas of that kind; none when the
+  // frames are not morphed (they then take the kernels without morph loops: skin_kernel_*).
+  Morph position_morph, normal_morph;
   // Every frame's palette joints are similarities of one scale, so that each normal matrix is
   // the skin matrix over that scale squared: normals then come from the blended skin matrix.
   bool normals_from_skin;
@@ -132,6 +151,32 @@ typedef float Float4 __attribute__((vector_size(16)));
 inline __attribute__((always_inline)) Float8 load8(const float* p) {
   Float8 v;
   std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline __attribute__((always_inline)) Float4 load4(const float* p) {
+  Float4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+// The four floats at p in both halves (one vbroadcastf128 under AVX).
+inline __attribute__((always_inline)) Float8 twice(const float* p) {
+  const Float4 v = load4(p);
+  return __builtin_shufflevector(v, v, 0, 1, 2, 3, 0, 1, 2, 3);
+}
+
+// Vertex i's (x, y, z) of one frame in the first three lanes (the fourth is the next vertex's
+// x: the arrays end in kPadding floats), plus each of `count` targets' weight times delta, in
+// the targets' order: one multiply-add a target, in the kernel. A pass of its own used to write a
+// morphed copy of each chunk for the kernel to read back; adding the deltas here made the 1 M
+// sheet's morphed frames 1.2-1.3x as fast with one target and about 2x with eight, positions
+// only (bench/PERFORMANCE.md "Morph targets added in the kernel").
+template <bool kMorphed>
+inline __attribute__((always_inline)) Float4 morphed4(const float* base, const Morph& m,
+                                                      std::size_t i) {
+  Float4 v = load4(base + 3 * i);
+  if constexpr (kMorphed)
+    for (int t = 0; t < m.count; ++t)
+      v += load4(m.deltas[t].weights) * load4(m.deltas[t].deltas + 3 * i);
   return v;
 }
 
@@ -181,6 +226,14 @@ inline __attribute__((always_inline)) Float4 transform_direction(const Float8& l
   r += low_half(hi) * xyz[2];
   return r;
 }
+// The same for (x, y, z) in the first lanes of `xyz` (a morphed normal), spread by shuffles.
+inline __attribute__((always_inline)) Float4 transform_direction(const Float8& lo, const Float8& hi,
+                                                                 const Float4& xyz) {
+  Float4 r = scaled(low_half(lo), __builtin_shufflevector(xyz, xyz, 0, 0, 0, 0));
+  r += high_half(lo) * __builtin_shufflevector(xyz, xyz, 1, 1, 1, 1);
+  r += low_half(hi) * __builtin_shufflevector(xyz, xyz, 2, 2, 2, 2);
+  return r;
+}
 
 // Normals: kNone, kOwnMatrix (the palette's normal matrices blended too), kFromSkin (the blended
 // skin matrix's 3x3, exact when Span::normals_from_skin holds, and half the blending work).
@@ -228,20 +281,30 @@ inline __attribute__((always_inline)) glm::vec3& at(glm::vec3* base, std::uint32
   return *reinterpret_cast<glm::vec3*>(reinterpret_cast<char*>(base) + offset);
 }
 
-// Skins a one-frame span: K influences per vertex, normals as kNormals says.
-template <int K, Normals kNormals>
+// Skins a one-frame span: K influences per vertex, normals as kNormals says, morph targets
+// added with kMorphed.
+template <int K, Normals kNormals, bool kMorphed>
 inline __attribute__((always_inline)) void skin_span(const Span& s) {
   // Locals, not s's members, in the loops: the output stores could alias s as far as the
   // compiler knows, and it reloaded every pointer after each of them.
   const std::uint32_t* const outputs = s.outputs;
-  const float* const normals = s.normals[0];
-  const float* const positions = s.positions[0];
+  const float* const normals = s.normals;
+  const float* const positions = s.positions;
+  const Morph position_morph = s.position_morph, normal_morph = s.normal_morph;
   const float* const palette = s.palette;
   glm::vec3* const out_positions = s.out_positions[0];
   glm::vec3* const out_normals = s.out_normals[0];
   // Past a short last block the entries are stale: normalized with the rest, never stored.
   Float4 unnormalized[kNormalBlock] = {};
   float inverse[kNormalBlock];
+  // Vertex i's normal transformed by the blended columns lo (c0 c1) and hi (c2 c3).
+  auto direction = [&](const Float8& lo, const Float8& hi, std::size_t i)
+      __attribute__((always_inline)) {
+    if constexpr (kMorphed)
+      return transform_direction(lo, hi, morphed4<true>(normals, normal_morph, i));
+    else
+      return transform_direction(lo, hi, normals + 3 * i);
+  };
   // Positions only: the whole span is one block.
   const std::size_t block_size = kNormals == kNone ? s.count : kNormalBlock;
   for (std::size_t block = 0; block < s.count; block += block_size) {
@@ -270,15 +333,14 @@ inline __attribute__((always_inline)) void skin_span(const Span& s) {
           nm_hi += w * load8(entry + 24);
         }
       }
-      Float4 xyz;  // (x, y, z, the next vertex's x): the arrays end in kPadding floats
-      std::memcpy(&xyz, positions + 3 * i, sizeof xyz);
+      const Float4 xyz = morphed4<kMorphed>(positions, position_morph, i);
       const Float4 p = transform_point(m_lo, m_hi, xyz);
       at(out_positions, outputs[i]) = glm::vec3(p[0], p[1], p[2]);
       // Each n's fourth lane is 0: every palette column's is.
       if constexpr (kNormals == kOwnMatrix)
-        unnormalized[i - block] = transform_direction(nm_lo, nm_hi, normals + 3 * i);
+        unnormalized[i - block] = direction(nm_lo, nm_hi, i);
       else if constexpr (kNormals == kFromSkin)
-        unnormalized[i - block] = transform_direction(m_lo, m_hi, normals + 3 * i);
+        unnormalized[i - block] = direction(m_lo, m_hi, i);
     }
     if constexpr (kNormals != kNone) {
       inverse_lengths(unnormalized, block_end - block, inverse);
@@ -320,21 +382,25 @@ inline __attribute__((always_inline)) void store_piece(const Float8& u, const Fl
   std::memcpy(reinterpret_cast<char*>(out1) + 16 * k, &hi, sizeof hi);
 }
 
-// Four floats from `a` in the low half and four from `b` in the high: one vertex's (x, y, z) of
-// two frames morphed apart (the arrays end in kPadding floats).
-inline __attribute__((always_inline)) Float8 both(const float* a, const float* b) {
-  Float4 lo, hi;
-  std::memcpy(&lo, a, sizeof lo);
-  std::memcpy(&hi, b, sizeof hi);
-  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+// Vertex i's (x, y, z) of both frames of a pair, morphed as morphed4 says, lane for lane the same
+// operations: frame 0's in the low half, frame 1's in the high (MorphDeltas::weights). Unrolled
+// twice: the loop's own instructions are three of a target's seven, and at eight targets the
+// unrolled loop measured 1.04-1.16x as fast (the order of the additions is the same).
+inline __attribute__((always_inline)) Float8 morphed8(const float* base, const Morph& m,
+                                                      std::size_t i) {
+  Float8 v = twice(base + 3 * i);
+#pragma GCC unroll 2
+  for (int t = 0; t < m.count; ++t)
+    v += load8(m.deltas[t].weights) * twice(m.deltas[t].deltas + 3 * i);
+  return v;
 }
 
 // Coordinate c of a vertex for both frames of a pass: lane c of the low half in all eight lanes,
-// or with kApart (each half loaded from its own frame's array by `both`) lane c of each half
+// or with kMorphed (each half its own frame's morphed vertex: morphed8) lane c of each half
 // across that half, a shuffle within the halves.
-template <int c, bool kApart>
+template <int c, bool kMorphed>
 inline __attribute__((always_inline)) Float8 spread(const Float8& v) {
-  if constexpr (kApart)
+  if constexpr (kMorphed)
     return __builtin_shufflevector(v, v, c, c, c, c, c + 4, c + 4, c + 4, c + 4);
   return __builtin_shufflevector(v, v, c, c, c, c, c, c, c, c);
 }
@@ -343,14 +409,13 @@ inline __attribute__((always_inline)) Float8 spread(const Float8& v) {
 // one column of both frames, so each transform is three eight-lane multiply-adds for the two
 // frames, where two single frames take three four-lane ones each and two lane shuffles. Per lane
 // the same operations in the same order as skin_span, so each frame's bits are those of skinning
-// it alone (tested). kApart: each frame has its own morphed positions and normals.
-template <int K, Normals kNormals, bool kApart>
+// it alone (tested). kMorphed: each frame's positions and normals morphed by its own weights.
+template <int K, Normals kNormals, bool kMorphed>
 inline __attribute__((always_inline)) void skin_pair(const Span& s) {
   const std::uint32_t* const outputs = s.outputs;
-  const float* const normals = s.normals[0];
-  const float* const positions = s.positions[0];
-  const float* const normals1 = s.normals[1];
-  const float* const positions1 = s.positions[1];
+  const float* const normals = s.normals;
+  const float* const positions = s.positions;
+  const Morph position_morph = s.position_morph, normal_morph = s.normal_morph;
   const float* const palette = s.palette;
   const std::uint32_t* const span_entries = s.entries;
   const float* const span_weights = s.weights;
@@ -391,15 +456,15 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
       // slower than as two single frames, this way 4-6 % faster; 8 influences 6-14 %; with
       // normals the two ways measure the same (bench/PERFORMANCE.md).
       const Float8 xyz =
-          kApart ? both(positions + 3 * i, positions1 + 3 * i) : load8(positions + 3 * i);
-      Float8 p = m[3] + m[0] * spread<0, kApart>(xyz);
-      p += m[1] * spread<1, kApart>(xyz);
-      p += m[2] * spread<2, kApart>(xyz);
+          kMorphed ? morphed8(positions, position_morph, i) : load8(positions + 3 * i);
+      Float8 p = m[3] + m[0] * spread<0, kMorphed>(xyz);
+      p += m[1] * spread<1, kMorphed>(xyz);
+      p += m[2] * spread<2, kMorphed>(xyz);
       if constexpr (kNormals != kNone) {
         const Float8* columns = kNormals == kOwnMatrix ? nm : m;
         Float8 r;
-        if constexpr (kApart) {
-          const Float8 n = both(normals + 3 * i, normals1 + 3 * i);
+        if constexpr (kMorphed) {
+          const Float8 n = morphed8(normals, normal_morph, i);
           // The first product rounded, as transform_direction's.
           r = scaled(columns[0], spread<0, true>(n));
           r += columns[1] * spread<1, true>(n);
@@ -463,96 +528,92 @@ inline __attribute__((always_inline)) void skin_pair(const Span& s) {
   }
 }
 
-// kApart: a pair whose frames each have their own morphed vertices (skin_pair).
-template <int K, Normals kNormals, bool kApart>
+// kMorphed: the frames' vertices are morphed (Span::position_morph, normal_morph).
+template <int K, Normals kNormals, bool kMorphed>
 inline __attribute__((always_inline)) void skin_frames(const Span& s) {
-  if constexpr (kApart) {
-    skin_pair<K, kNormals, true>(s);
-  } else if (s.frames == kFramesAtOnce) {
-    skin_pair<K, kNormals, false>(s);
-  } else {
-    skin_span<K, kNormals>(s);
-  }
+  if (s.frames == kFramesAtOnce)
+    skin_pair<K, kNormals, kMorphed>(s);
+  else
+    skin_span<K, kNormals, kMorphed>(s);
 }
 
-template <Normals kNormals, bool kApart>
+template <Normals kNormals, bool kMorphed>
 inline __attribute__((always_inline)) void skin_group(int influences, const Span& s) {
   switch (influences) {
     case 1:
-      return skin_frames<1, kNormals, kApart>(s);
+      return skin_frames<1, kNormals, kMorphed>(s);
     case 2:
-      return skin_frames<2, kNormals, kApart>(s);
+      return skin_frames<2, kNormals, kMorphed>(s);
     case 3:
-      return skin_frames<3, kNormals, kApart>(s);
+      return skin_frames<3, kNormals, kMorphed>(s);
     case 4:
-      return skin_frames<4, kNormals, kApart>(s);
+      return skin_frames<4, kNormals, kMorphed>(s);
     case 5:
-      return skin_frames<5, kNormals, kApart>(s);
+      return skin_frames<5, kNormals, kMorphed>(s);
     case 6:
-      return skin_frames<6, kNormals, kApart>(s);
+      return skin_frames<6, kNormals, kMorphed>(s);
     case 7:
-      return skin_frames<7, kNormals, kApart>(s);
+      return skin_frames<7, kNormals, kMorphed>(s);
     default:
-      return skin_frames<8, kNormals, kApart>(s);
+      return skin_frames<8, kNormals, kMorphed>(s);
   }
 }
 
 // Picks the normals mode and the influence count's loop for one span.
-template <bool kApart>
+template <bool kMorphed>
 inline __attribute__((always_inline)) void skin_any(int influences, bool normals, const Span& s) {
-  if (!normals || !s.normals[0]) {
-    skin_group<kNone, kApart>(influences, s);
+  if (!normals || !s.normals) {
+    skin_group<kNone, kMorphed>(influences, s);
     if (normals)  // the mesh has none: zero, as FrameVertices says
       for (int f = 0; f < s.frames; ++f)
         for (std::size_t i = 0; i < s.count; ++i)
           at(s.out_normals[f], s.outputs[i]) = glm::vec3(0.0f);
   } else if (s.normals_from_skin && influences > 1)
-    skin_group<kFromSkin, kApart>(influences, s);
+    skin_group<kFromSkin, kMorphed>(influences, s);
   else  // one influence: the normal matrix costs one more load, not a blend
-    skin_group<kOwnMatrix, kApart>(influences, s);
+    skin_group<kOwnMatrix, kMorphed>(influences, s);
 }
 
 // The entry points per span, two per CpuKernel: the same code compiled for AVX-512, AVX2 + FMA
-// and baseline x86-64, for spans whose frames share their vertices (skin_kernel_*) and for pairs
-// morphed apart (skin_apart_*). Called per span, never per vertex. Picked by the caller rather
-// than by GCC's target_clones, so that a test can run each build the CPU supports against the
-// reference (a CPU runs only its best one otherwise, and the AVX2 hosts before 2026-12-21 never
-// ran the AVX-512 build). The pairs morphed apart have functions of their own: inlined beside the
-// others, they changed GCC's register allocation there, and BrainStem (no morph targets) lost
-// 5-10 % to positions broadcast through the stack.
+// and baseline x86-64, for spans of frames without morph targets (skin_kernel_*) and of morphed
+// frames (skin_morphed_*). Called per span, never per vertex. Picked by the caller rather than by
+// GCC's target_clones, so that a test can run each build the CPU supports against the reference
+// (a CPU runs only its best one otherwise, and the AVX2 hosts before 2026-12-21 never ran the
+// AVX-512 build). The morphed loops have functions of their own: inlined beside the others, the
+// pairs of frames morphed apart changed GCC's register allocation there, and BrainStem (no morph
+// targets) lost 5-10 % to positions broadcast through the stack.
 __attribute__((target("arch=x86-64-v4"))) void skin_kernel_avx512(int influences, bool normals,
                                                                   const Span& s) {
   skin_any<false>(influences, normals, s);
 }
-__attribute__((target("arch=x86-64-v4"))) void skin_apart_avx512(int influences, bool normals,
-                                                                 const Span& s) {
+__attribute__((target("arch=x86-64-v4"))) void skin_morphed_avx512(int influences, bool normals,
+                                                                   const Span& s) {
   skin_any<true>(influences, normals, s);
 }
 __attribute__((target("arch=x86-64-v3"))) void skin_kernel_avx2(int influences, bool normals,
                                                                 const Span& s) {
   skin_any<false>(influences, normals, s);
 }
-__attribute__((target("arch=x86-64-v3"))) void skin_apart_avx2(int influences, bool normals,
-                                                               const Span& s) {
+__attribute__((target("arch=x86-64-v3"))) void skin_morphed_avx2(int influences, bool normals,
+                                                                 const Span& s) {
   skin_any<true>(influences, normals, s);
 }
 void skin_kernel_baseline(int influences, bool normals, const Span& s) {
   skin_any<false>(influences, normals, s);
 }
-void skin_apart_baseline(int influences, bool normals, const Span& s) {
+void skin_morphed_baseline(int influences, bool normals, const Span& s) {
   skin_any<true>(influences, normals, s);
 }
 
 void skin_kernel(CpuKernel kernel, int influences, bool normals, const Span& s) {
-  const bool apart = s.frames == kFramesAtOnce &&
-                     (s.positions[0] != s.positions[1] || s.normals[0] != s.normals[1]);
+  const bool morphed = s.position_morph.count > 0 || s.normal_morph.count > 0;
   switch (kernel) {
     case CpuKernel::kAvx512:
-      return (apart ? skin_apart_avx512 : skin_kernel_avx512)(influences, normals, s);
+      return (morphed ? skin_morphed_avx512 : skin_kernel_avx512)(influences, normals, s);
     case CpuKernel::kAvx2:
-      return (apart ? skin_apart_avx2 : skin_kernel_avx2)(influences, normals, s);
+      return (morphed ? skin_morphed_avx2 : skin_kernel_avx2)(influences, normals, s);
     case CpuKernel::kBaseline:
-      return (apart ? skin_apart_baseline : skin_kernel_baseline)(influences, normals, s);
+      return (morphed ? skin_morphed_baseline : skin_kernel_baseline)(influences, normals, s);
   }
 }
 
@@ -712,20 +773,23 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
       group.end = order.size();
       if (group.end > group.begin) p.groups.push_back(std::move(group));
     }
-    auto gather = [&](const std::vector<glm::vec3>& source, std::vector<float>& to) {
+    // `source` in prepared order, plus `zero`: 0 turns -0 into +0 and leaves every other value
+    // as it is, so that a vertex's morph sums are never -0 (MorphDeltas).
+    auto gather = [&](const std::vector<glm::vec3>& source, float zero, std::vector<float>& to) {
       if (source.empty()) return;
       to.reserve(3 * p.count + kPadding);
-      for (std::uint32_t v : order) to.insert(to.end(), {source[v].x, source[v].y, source[v].z});
+      for (std::uint32_t v : order)
+        to.insert(to.end(), {source[v].x + zero, source[v].y + zero, source[v].z + zero});
       to.resize(to.size() + kPadding, 0.0f);
     };
     for (std::uint32_t v : order)
       p.outputs.push_back(static_cast<std::uint32_t>(sizeof(glm::vec3)) * v);
-    gather(mesh.positions, p.positions);
-    gather(mesh.normals, p.normals);
+    gather(mesh.positions, 0.0f, p.positions);
+    gather(mesh.normals, 0.0f, p.normals);
     for (const MorphTarget& target : mesh.targets) {
       Prepared::Target t;
-      gather(target.position_deltas, t.positions);
-      gather(target.normal_deltas, t.normals);
+      gather(target.position_deltas, -0.0f, t.positions);  // -0 leaves every value as it is
+      gather(target.normal_deltas, -0.0f, t.normals);
       p.targets.push_back(std::move(t));
     }
     for (std::size_t begin = 0; begin < p.count; begin += chunk_size)
@@ -797,11 +861,10 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
         const Chunk& chunk = chunks_[task % chunks];
         const std::size_t first_frame = task / chunks * kFramesPerTask;
         const std::size_t last_frame = std::min(frames, first_frame + kFramesPerTask);
-        MorphScratch scratch;  // reused across the task's frames
         for (std::size_t f = first_frame; f < last_frame;) {
           const int count =
               f + 1 < last_frame && pairable(chunk, inputs_[f], inputs_[f + 1]) ? kFramesAtOnce : 1;
-          skin_chunk(chunk, &inputs_[f], &out[f], count, scratch);
+          skin_chunk(chunk, &inputs_[f], &out[f], count);
           f += static_cast<std::size_t>(count);
         }
       },
@@ -814,47 +877,23 @@ bool FastSkinner::pairable(const Chunk& chunk, const FrameInput& a, const FrameI
 }
 
 void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, FrameVertices* frames,
-                             int count, MorphScratch& scratch) const {
+                             int count) const {
   const Prepared& p = meshes_[chunk.mesh];
-  // Morph first (SPEC.md): per frame, this chunk's positions and normals plus the frame's active
-  // deltas, as pointers to the chunk's first prepared vertex. A pass's second frame shares the
-  // first one's arrays when their morph weights are equal: the kernel then loads each vertex once
-  // for both.
-  const std::size_t at = 3 * chunk.begin, n = 3 * (chunk.end - chunk.begin);
-  // `base` (n floats and the padding) plus the `active` targets' weighted deltas of one kind,
-  // into `out`. The first target with deltas adds them as it copies: a copy first, then a pass
-  // per target, spent 7 % of a morphed frame's time in the copy alone (perf, BM_Morphed).
-  const auto morph = [&](const std::vector<std::pair<int, float>>& active, const float* base,
-                         std::vector<float> Prepared::Target::*deltas, std::vector<float>& out) {
-    out.resize(n + kPadding);
-    float* const to = out.data();
-    bool copied = false;
-    for (const auto& [t, w] : active) {
-      const std::vector<float>& d = p.targets[t].*deltas;
-      if (d.empty()) continue;
-      const float* const from = copied ? to : base;
-      for (std::size_t i = 0; i < n; ++i) to[i] = from[i] + w * d[at + i];
-      copied = true;
-    }
-    if (!copied) std::copy(base, base + n, to);
-    std::copy(base + n, base + n + kPadding, to + n);
-    return to;
+  // The morph targets active in any of the frames, in target order, with their weight in each
+  // (0 where a frame has the target inactive); the kernel adds their deltas (MorphDeltas).
+  struct Active {
+    int target;
+    float weights[kFramesAtOnce];
   };
-  const float* positions[kFramesAtOnce] = {};
-  const float* normals[kFramesAtOnce] = {};
-  for (int f = 0; f < count; ++f) {
-    const auto& active = inputs[f].targets[chunk.mesh];
-    if (f > 0 && active == inputs[0].targets[chunk.mesh]) {
-      positions[f] = positions[0], normals[f] = normals[0];
-      continue;
+  std::vector<Active> active;
+  for (int f = 0; f < count; ++f)
+    for (const auto& [t, w] : inputs[f].targets[chunk.mesh]) {
+      auto it = std::lower_bound(active.begin(), active.end(), t,
+                                 [](const Active& a, int target) { return a.target < target; });
+      if (it == active.end() || it->target != t) it = active.insert(it, Active{t, {}});
+      it->weights[f] = w;
     }
-    positions[f] = p.positions.data() + at;
-    normals[f] = p.normals.empty() ? nullptr : p.normals.data() + at;
-    if (active.empty()) continue;
-    positions[f] = morph(active, positions[f], &Prepared::Target::positions, scratch.positions[f]);
-    if (normals[f])
-      normals[f] = morph(active, normals[f], &Prepared::Target::normals, scratch.normals[f]);
-  }
+  std::vector<MorphDeltas> position_deltas, normal_deltas;
   const std::size_t slot = palette_slot(chunk.mesh);
   for (const Prepared::Group& group : p.groups) {
     const std::size_t begin = std::max(group.begin, chunk.begin);
@@ -865,9 +904,26 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
     span.frames = count;
     span.palette = count == kFramesAtOnce ? inputs[0].pair_palettes[slot].data()
                                           : inputs[0].palettes[slot].data();
+    span.positions = p.positions.data() + 3 * begin;
+    span.normals = p.normals.empty() ? nullptr : p.normals.data() + 3 * begin;
+    position_deltas.clear(), normal_deltas.clear();
+    for (const Active& a : active) {
+      const Prepared::Target& target = p.targets[a.target];
+      MorphDeltas deltas{};
+      for (int f = 0; f < count; ++f)
+        std::fill(deltas.weights + 4 * f, deltas.weights + 4 * f + 4, a.weights[f]);
+      if (!target.positions.empty()) {
+        deltas.deltas = target.positions.data() + 3 * begin;
+        position_deltas.push_back(deltas);
+      }
+      if (normals_ && span.normals && !target.normals.empty()) {
+        deltas.deltas = target.normals.data() + 3 * begin;
+        normal_deltas.push_back(deltas);
+      }
+    }
+    span.position_morph = {position_deltas.data(), static_cast<int>(position_deltas.size())};
+    span.normal_morph = {normal_deltas.data(), static_cast<int>(normal_deltas.size())};
     for (int f = 0; f < count; ++f) {
-      span.positions[f] = positions[f] + 3 * (begin - chunk.begin);
-      span.normals[f] = normals[f] ? normals[f] + 3 * (begin - chunk.begin) : nullptr;
       span.out_positions[f] = frames[f].positions.data() + p.first;
       span.out_normals[f] = normals_ ? frames[f].normals.data() + p.first : nullptr;
     }

@@ -11,8 +11,8 @@
 // (two ymm FMAs per influence; the kernel is compiled for x86-64-v4, v3 and baseline and picked
 // at run time: CpuKernel); vertex chunks and runs of frames are spread over a thread pool, and
 // two consecutive frames share one pass over a chunk's inputs, on a palette that interleaves the
-// two frames' matrices so that each vector holds a column of both (frames whose morph weights
-// differ each on their own morphed copy of the chunk's vertices).
+// two frames' matrices so that each vector holds a column of both. Morph targets are added as
+// the kernel loads each vertex: one multiply-add per active target, for both frames of a pass.
 #pragma once
 
 #include <cstdint>
@@ -86,20 +86,15 @@ class FastSkinner {
     std::vector<std::vector<std::pair<int, float>>> targets;
   };
   std::vector<FrameInput> inputs_;
-  // A task's morphed copies of a chunk's positions and normals, one set per frame of a pass,
-  // kept for its frames. Not thread_local: a thread_local vector's first use registers its
-  // destructor under the dynamic loader's lock, and a render's camera pass then waited for all
-  // of the image codec's dlopen() on another thread (0.3-0.4 s: render_sequence.cpp).
-  struct MorphScratch {
-    std::vector<float> positions[2], normals[2];
-  };
   // Whether frames `a` and `b` take `chunk`'s normals the same way, so that one pass skins both
-  // (each on its own morphed vertices where their morph weights differ).
+  // (each morphed by its own weights).
   bool pairable(const Chunk& chunk, const FrameInput& a, const FrameInput& b) const;
   // Skins one chunk for `count` consecutive frames (1, or 2 when pairable holds): inputs[f]
-  // into frames[f].
-  void skin_chunk(const Chunk& chunk, const FrameInput* inputs, FrameVertices* frames, int count,
-                  MorphScratch& scratch) const;
+  // into frames[f]. Nothing here may need the dynamic loader's lock (no thread_local: its first
+  // use registers a destructor under it, and a render's camera pass then waited for all of the
+  // image codec's dlopen() on another thread, 0.3-0.4 s: render_sequence.cpp).
+  void skin_chunk(const Chunk& chunk, const FrameInput* inputs, FrameVertices* frames,
+                  int count) const;
 };
 
 }  // namespace skinbake

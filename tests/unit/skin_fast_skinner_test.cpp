@@ -11,6 +11,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -185,6 +186,11 @@ TogetherAndAlone skin_together_and_alone(FastSkinner& skinner, const std::vector
   return out;
 }
 
+// Bit for bit, so that -0 and +0 differ (== would take them as equal).
+bool same_bits(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec3)) == 0;
+}
+
 // Every frame skinned together with the others has the bits of the same frame skinned alone, and
 // is within the tests' bounds of the reference.
 void expect_together_as_alone(const Scene& scene, const std::vector<Pose>& poses,
@@ -193,18 +199,17 @@ void expect_together_as_alone(const Scene& scene, const std::vector<Pose>& poses
   ASSERT_EQ(frames.alone.size(), poses.size());
   for (size_t f = 0; f < poses.size(); ++f) {
     SCOPED_TRACE(fmt::format("frame {}", f));
-    EXPECT_TRUE(frames.together[f].positions == frames.alone[f].positions);
-    EXPECT_TRUE(frames.together[f].normals == frames.alone[f].normals);
+    EXPECT_TRUE(same_bits(frames.together[f].positions, frames.alone[f].positions));
+    EXPECT_TRUE(same_bits(frames.together[f].normals, frames.alone[f].normals));
     expect_like_reference(scene, poses[f], frames.together[f], normals);
   }
 }
 
-// Two consecutive frames are skinned in one pass (their shared inputs read once), each on its own
-// morphed vertices where their morph weights differ; a last odd frame alone. Either way each
-// frame must be what skinning it alone gives, bit for bit, and the reference's within 1e-6: a
-// pass that mixed up the frames' palettes, morphed vertices or outputs fails here. The poses: 0
-// and 1 morph differently (paired apart), 2 and 3 alike (paired, one morphed copy), 4 and 5 not
-// at all (paired), 6 alone at the end.
+// Two consecutive frames are skinned in one pass (their shared inputs read once), each morphed by
+// its own weights; a last odd frame alone. Either way each frame must be what skinning it alone
+// gives, bit for bit, and the reference's within 1e-6: a pass that mixed up the frames' palettes,
+// morph weights or outputs fails here. The poses: 0 and 1 morph differently, 2 and 3 alike, 4
+// and 5 not at all (all three paired), 6 alone at the end.
 TEST(FastSkinner, FramesSkinnedInPairsEqualFramesSkinnedAlone) {
   const Scene scene = morph_skin_scene();
   std::vector<Pose> poses;
@@ -407,8 +412,8 @@ Scene with_animated_morph(Scene scene) {
   return scene;
 }
 
-// Two frames whose morph weights differ are skinned in one pass too, each on its own morphed
-// vertices (fast_skinner.cpp, skin_pair's kApart): every frame must still be what skinning it
+// Two frames whose morph weights differ are skinned in one pass too, each morphed by its own
+// weights (fast_skinner.cpp, skin_pair's kMorphed): every frame must still be what skinning it
 // alone gives, bit for bit, positions and normals, on groups of one to four influences in runs of
 // every length.
 TEST(FastSkinner, FramesMorphedApartSkinnedInPairsEqualFramesSkinnedAlone) {
@@ -420,6 +425,45 @@ TEST(FastSkinner, FramesMorphedApartSkinnedInPairsEqualFramesSkinnedAlone) {
     SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
     FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
     expect_together_as_alone(scene, poses, skin_together_and_alone(skinner, poses), normals);
+  }
+}
+
+// A pass whose frames have different targets active adds the inactive ones' deltas times 0 to the
+// other frame: exactly nothing, unless the sum is -0, which 0 * delta turns into +0. A normal of
+// (-0, -0, -0) kept its zeros' signs through an unmorphed frame's transform (the identity here)
+// and lost them in a pair with a morphed frame, so that the frame's bits depended on its
+// neighbour; the skinner takes every prepared -0 as +0. The rigid mesh's other vertices move.
+TEST(FastSkinner, ATargetActiveInOneFrameOfAPairLeavesTheOtherAsAlone) {
+  Scene scene;
+  scene.source = "minus zero";
+  Node node;
+  node.name = "node";
+  node.weights = {0.0f};
+  scene.nodes.push_back(node);
+  Mesh mesh;
+  mesh.name = "mesh";
+  mesh.node = 0;
+  MorphTarget target;
+  target.name = "target";
+  for (int v = 0; v < 40; ++v) {
+    mesh.positions.emplace_back(v == 0 ? -0.0f : 0.1f * v, -0.0f, v % 3 ? -0.0f : 1.0f);
+    mesh.normals.push_back(v == 0 ? glm::vec3(-0.0f) : glm::vec3(0.0f, -0.0f, 1.0f));
+    target.position_deltas.emplace_back(v == 0 ? 0.0f : 0.5f, 0.0f, 0.25f);
+    target.normal_deltas.emplace_back(v == 0 ? 0.0f : 0.2f, 0.0f, 0.0f);
+  }
+  mesh.targets.push_back(std::move(target));
+  scene.meshes.push_back(std::move(mesh));
+  // Active in frames 0 and 3 only: pairs (0, 1) and (2, 3) each have one frame unmorphed.
+  std::vector<Pose> poses(5, rest_pose(scene));
+  poses[0][0].weights = {0.5};
+  poses[3][0].weights = {0.75};
+  ThreadPool pool(1);
+  for (const auto& [normals, kernel] : every_kernel_with_and_without_normals()) {
+    SCOPED_TRACE(fmt::format("{}, normals {}", cpu_kernel_name(kernel), normals));
+    FastSkinner skinner(scene, all_meshes(scene), normals, pool, kernel);
+    const TogetherAndAlone frames = skin_together_and_alone(skinner, poses);
+    expect_together_as_alone(scene, poses, frames, normals);
+    EXPECT_NE(frames.together[0].positions[1], frames.together[1].positions[1]);
   }
 }
 
