@@ -168,7 +168,7 @@ inline __attribute__((always_inline)) Float8 twice(const float* p) {
 // x: the arrays end in kPadding floats), plus each of `count` targets' weight times delta, in
 // the targets' order: one multiply-add a target, in the kernel. A pass of its own used to write a
 // morphed copy of each chunk for the kernel to read back; adding the deltas here made the 1 M
-// sheet's morphed frames 1.2-1.3x as fast with one target and about 2x with eight, positions
+// sheet's morphed frames 1.20-1.25x as fast with one target and 1.8-2.1x with eight, positions
 // only (bench/PERFORMANCE.md "Morph targets added in the kernel").
 template <bool kMorphed>
 inline __attribute__((always_inline)) Float4 morphed4(const float* base, const Morph& m,
