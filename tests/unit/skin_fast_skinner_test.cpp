@@ -186,9 +186,11 @@ TogetherAndAlone skin_together_and_alone(FastSkinner& skinner, const std::vector
   return out;
 }
 
-// Bit for bit, so that -0 and +0 differ (== would take them as equal).
+// Bit for bit, so that -0 and +0 differ (== would take them as equal). Empty vectors may hold
+// null, which memcmp must not get even for 0 bytes (UBSan).
 bool same_bits(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec3)) == 0;
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(glm::vec3)) == 0);
 }
 
 // Every frame skinned together with the others has the bits of the same frame skinned alone, and
