@@ -31,11 +31,6 @@ if [ -d ../shared/assets ]; then
   find ../shared/assets/collada -name '*.dae' -size -1M -exec cp {} "$seeds/collada/" \; 2>/dev/null || true
 fi
 export ASAN_OPTIONS=detect_leaks=0:allocator_may_return_null=1
-# skinbake's memory budget (core/memory_budget.h) below libFuzzer's -rss_limit_mb of 3072: by
-# default it is a quarter of the machine's memory (6 GiB on a 24 GiB host), so an input that
-# declares a 2.9 GB image passed the budget check and the harness died of libFuzzer's limit (an
-# 118-byte EXR, fuzz_image_reader, 2026-12-24). With 1 GiB such a size is the budget's InputError.
-export SKINBAKE_MAX_MEMORY=1024
 # Each input goes through a file (the readers take paths): keep those writes in memory.
 [ -d /dev/shm ] && [ -w /dev/shm ] && export TMPDIR=/dev/shm
 scratch=$(mktemp -d)
