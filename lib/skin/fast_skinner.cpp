@@ -158,7 +158,9 @@ inline __attribute__((always_inline)) Float4 load4(const float* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-// The four floats at p in both halves (one vbroadcastf128 under AVX).
+// The four floats at p in both halves. GCC 12 makes this a 16-byte load and a vperm2f128, not
+// one vbroadcastf128; built element by element instead, the kernels got four scalar loads and
+// inserts for it, though a lone function got the broadcast.
 inline __attribute__((always_inline)) Float8 twice(const float* p) {
   const Float4 v = load4(p);
   return __builtin_shufflevector(v, v, 0, 1, 2, 3, 0, 1, 2, 3);
