@@ -20,8 +20,9 @@ namespace skinbake::fuzz {
 // the budget check and fuzz_image_reader died of libFuzzer's out-of-memory (2026-12-24; now
 // tests/fuzz/regressions/fuzz_image_reader/exr_declares_2900_mb). Set before any input is read,
 // by static initialisation, so that replay_main and libFuzzer's own main both get it.
+constexpr std::size_t kMemoryBudget = std::size_t{1024} << 20;
 inline const bool memory_budget_set = [] {
-  set_memory_budget(std::size_t{1024} << 20);
+  set_memory_budget(kMemoryBudget);
   return true;
 }();
 

@@ -12,15 +12,17 @@
 #include <iterator>
 #include <vector>
 
+#include "fuzz_input.h"
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size);
 extern "C" __attribute__((weak)) int LLVMFuzzerInitialize(int* argc, char*** argv);
 
 namespace {
 
-// Twice the harnesses' memory budget (fuzz_input.h): a replay within the budget peaks near
-// 150 MiB, and the 2.9 GB EXR of regressions/fuzz_image_reader reaches 2.8 GiB without it.
-// (libFuzzer's -rss_limit_mb in scripts/fuzz.sh is 3072; its malloc limit caught that EXR.)
-constexpr long kRssLimitMib = 2048;
+// Twice the harnesses' memory budget: a replay within the budget peaks near 150 MiB, and the
+// 2.9 GB EXR of regressions/fuzz_image_reader reaches 2.8 GiB without it. (libFuzzer's
+// -rss_limit_mb in scripts/fuzz.sh is 3072; its malloc limit caught that EXR.)
+constexpr long kRssLimitMib = 2 * static_cast<long>(skinbake::fuzz::kMemoryBudget >> 20);
 
 long peak_rss_mib() {
   rusage usage{};
