@@ -619,6 +619,176 @@ void skin_kernel(CpuKernel kernel, int influences, bool normals, const Span& s) 
   }
 }
 
+// Blocks: eight vertices of a group that share one joint set, skinned eight at a time, one
+// vertex per lane (structure of arrays): per joint, each row of its 3x4 matrix times (x, y, z, 1)
+// for the eight vertices, then added with the eight weights. That is 48 multiply-adds for eight
+// vertices at 4 influences, against 76 lane-wise (19 eight-lane ones for a vertex and two frames)
+// in skin_pair, and no per-vertex shuffles but the stores'. A prototype against skin_pair on the
+// 1 M sheet, 4 influences, positions: 1.5x on one and on two threads (bench/PERFORMANCE.md
+// "Blocks of eight vertices that share their joints"). Positions only, for meshes without morph
+// targets: a block's lanes need one matrix per joint, which only a shared joint set gives
+// without gathers.
+constexpr std::size_t kBlock = 8;
+// A joint's entry in a block palette: its skin matrix's twelve elements, row by row (x, y, z),
+// each column of a row (x, y, z, translation) as eight equal floats, so that the kernel's
+// multiply-adds take them straight from memory.
+constexpr int kBlockEntry = 12 * 8;
+static_assert(kMinChunkVertices % kBlock == 0, "a chunk must not split a block");
+
+// The block palette of `palette` (kEntry floats a joint).
+void splat_palette(const std::vector<float>& palette, std::vector<float>& block) {
+  const std::size_t entries = palette.size() / kEntry;
+  block.resize(entries * kBlockEntry);
+  for (std::size_t j = 0; j < entries; ++j)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c)
+        std::fill_n(&block[kBlockEntry * j + 8 * (4 * r + c)], 8, palette[kEntry * j + 4 * c + r]);
+}
+
+// What one run of consecutive blocks needs, for `frames` (1 or kFramesAtOnce) frames.
+struct Blocks {
+  int frames;
+  const float* palettes[kFramesAtOnce];  // per frame, kBlockEntry floats a joint
+  // Per block: the eight x, then y, then z, then each joint's eight weights (in the order of
+  // `entries`).
+  const float* inputs;
+  // Per block, `influences` joints' offsets into the palettes (kBlockEntry * joint).
+  const std::uint32_t* entries;
+  const std::uint32_t* outputs;  // per vertex, as Span::outputs
+  std::size_t count;             // blocks
+  glm::vec3* out_positions[kFramesAtOnce];
+};
+
+// Stores lane l of x, y, z as the vertex at byte offset outputs[l] of `out`: all eight as six
+// 16-byte pieces where their outputs are consecutive (a group in mesh order), else one by one.
+inline __attribute__((always_inline)) void store_block(const Float8& x, const Float8& y,
+                                                       const Float8& z,
+                                                       const std::uint32_t* outputs,
+                                                       glm::vec3* out) {
+  // Per half (vertices 0-3, 4-7): xy_lo = (x0 y0 x1 y1), xy_hi = (x2 y2 x3 y3).
+  const Float8 xy_lo = __builtin_shufflevector(x, y, 0, 8, 1, 9, 4, 12, 5, 13);
+  const Float8 xy_hi = __builtin_shufflevector(x, y, 2, 10, 3, 11, 6, 14, 7, 15);
+  char* const base = reinterpret_cast<char*>(out);
+  if (outputs[kBlock - 1] - outputs[0] == (kBlock - 1) * sizeof(glm::vec3)) {
+    // (x0 y0 z0 x1), (y1 z1 x2 y2), (z2 x3 y3 z3) per half.
+    const Float8 a = __builtin_shufflevector(xy_lo, z, 0, 1, 8, 2, 4, 5, 12, 6);
+    const Float8 b =
+        __builtin_shufflevector(__builtin_shufflevector(xy_lo, xy_hi, 3, 3, 8, 9, 7, 7, 12, 13), z,
+                                0, 9, 2, 3, 4, 13, 6, 7);
+    const Float8 c = __builtin_shufflevector(xy_hi, z, 10, 2, 3, 11, 14, 6, 7, 15);
+    char* const to = base + outputs[0];
+    for (int half = 0; half < 2; ++half) {
+      const Float4 pa = half ? high_half(a) : low_half(a), pb = half ? high_half(b) : low_half(b),
+                   pc = half ? high_half(c) : low_half(c);
+      std::memcpy(to + 48 * half, &pa, sizeof pa);
+      std::memcpy(to + 48 * half + 16, &pb, sizeof pb);
+      std::memcpy(to + 48 * half + 32, &pc, sizeof pc);
+    }
+    return;
+  }
+  // Vertex l as (x y z z) in lanes 0-3 (l < 4) or 4-7 (l >= 4) of one of four vectors.
+  const Float8 z_lo = __builtin_shufflevector(z, z, 0, 0, 1, 1, 4, 4, 5, 5);
+  const Float8 z_hi = __builtin_shufflevector(z, z, 2, 2, 3, 3, 6, 6, 7, 7);
+  const Float8 v[4] = {__builtin_shufflevector(xy_lo, z_lo, 0, 1, 8, 9, 4, 5, 12, 13),
+                       __builtin_shufflevector(xy_lo, z_lo, 2, 3, 10, 11, 6, 7, 14, 15),
+                       __builtin_shufflevector(xy_hi, z_hi, 0, 1, 8, 9, 4, 5, 12, 13),
+                       __builtin_shufflevector(xy_hi, z_hi, 2, 3, 10, 11, 6, 7, 14, 15)};
+  for (int l = 0; l < 4; ++l) {
+    const Float4 lo = low_half(v[l]), hi = high_half(v[l]);
+    std::memcpy(base + outputs[l], &lo, 12);
+    std::memcpy(base + outputs[l + 4], &hi, 12);
+  }
+}
+
+// Skins a run of blocks of K influences for each of its frames; a frame's operations are the
+// same alone and in a pair, lane for lane, so its bits are too.
+template <int K>
+inline __attribute__((always_inline)) void skin_blocks(const Blocks& s) {
+  const float* const inputs = s.inputs;
+  const std::uint32_t* const entries = s.entries;
+  const std::uint32_t* const outputs = s.outputs;
+  const float* const palettes[kFramesAtOnce] = {s.palettes[0], s.palettes[1]};
+  glm::vec3* const out_positions[kFramesAtOnce] = {s.out_positions[0], s.out_positions[1]};
+  const int frames = s.frames;
+  for (std::size_t b = 0; b < s.count; ++b) {
+    const float* in = inputs + (3 + K) * kBlock * b;
+    const Float8 x = load8(in), y = load8(in + 8), z = load8(in + 16);
+    const std::uint32_t* e = entries + K * b;
+    for (int f = 0; f < frames; ++f) {
+      Float8 p[3];
+#pragma GCC unroll 8
+      for (int k = 0; k < K; ++k) {
+        const float* m = palettes[f] + e[k];
+        const Float8 w = load8(in + 24 + 8 * k);
+#pragma GCC unroll 3
+        for (int r = 0; r < 3; ++r) {
+          // The row's products in one chain of multiply-adds from the translation: each sum has
+          // one way to contract. The first weighted row is rounded on its own (scaled()).
+          Float8 q = load8(m + 8 * (4 * r + 3)) + load8(m + 8 * (4 * r)) * x;
+          q += load8(m + 8 * (4 * r + 1)) * y;
+          q += load8(m + 8 * (4 * r + 2)) * z;
+          if (k == 0)
+            p[r] = scaled(q, w);
+          else
+            p[r] += w * q;
+        }
+      }
+      store_block(p[0], p[1], p[2], outputs + kBlock * b, out_positions[f]);
+    }
+  }
+}
+
+template <int... Ks>
+inline __attribute__((always_inline)) void skin_blocks_of(int influences, const Blocks& s) {
+  ((influences == Ks ? skin_blocks<Ks>(s) : void()), ...);
+}
+
+// The entry points per CpuKernel, as skin_kernel_*'s.
+__attribute__((target("arch=x86-64-v4"))) void skin_blocks_avx512(int influences, const Blocks& s) {
+  skin_blocks_of<2, 3, 4, 5, 6, 7, 8>(influences, s);
+}
+__attribute__((target("arch=x86-64-v3"))) void skin_blocks_avx2(int influences, const Blocks& s) {
+  skin_blocks_of<2, 3, 4, 5, 6, 7, 8>(influences, s);
+}
+void skin_blocks_baseline(int influences, const Blocks& s) {
+  skin_blocks_of<2, 3, 4, 5, 6, 7, 8>(influences, s);
+}
+
+void skin_blocks_kernel(CpuKernel kernel, int influences, const Blocks& s) {
+  switch (kernel) {
+    case CpuKernel::kAvx512:
+      return skin_blocks_avx512(influences, s);
+    case CpuKernel::kAvx2:
+      return skin_blocks_avx2(influences, s);
+    case CpuKernel::kBaseline:
+      return skin_blocks_baseline(influences, s);
+  }
+}
+
+// `count` (at most kMaxInfluences) joint offsets in increasing order. An insertion sort: GCC 12
+// warns of std::sort's bounds on arrays this small.
+void sorted_entries(const std::uint32_t* entries, int count, std::uint32_t* sorted) {
+  for (int i = 0; i < count; ++i) {
+    int j = i;
+    for (; j > 0 && sorted[j - 1] > entries[i]; --j) sorted[j] = sorted[j - 1];
+    sorted[j] = entries[i];
+  }
+}
+
+// Whether eight prepared vertices, each `influences` joint offsets (Span::entries), name the
+// same joints, in whatever order, none twice.
+bool one_joint_set(const std::uint32_t* entries, int influences) {
+  std::uint32_t first[kMaxInfluences];
+  sorted_entries(entries, influences, first);
+  if (std::adjacent_find(first, first + influences) != first + influences) return false;
+  for (std::size_t v = 1; v < kBlock; ++v) {
+    std::uint32_t other[kMaxInfluences];
+    sorted_entries(entries + influences * v, influences, other);
+    if (!std::equal(first, first + influences, other)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 struct FastSkinner::Prepared {
@@ -633,9 +803,18 @@ struct FastSkinner::Prepared {
     std::size_t begin, end;              // prepared vertices
     std::vector<std::uint32_t> entries;  // Span::entries
     std::vector<float> weights;
+    // The blocks of kBlock prepared vertices (prepared vertex kBlock * b on; chunks start at
+    // multiples of kBlock, so none splits a block) that lie in this group and share one joint set,
+    // from block first_block on: per block whether it does (shared), and if so its Blocks::inputs
+    // and Blocks::entries. Empty unless the mesh takes blocks (block_skinned).
+    std::size_t first_block = 0;
+    std::vector<char> shared;
+    std::vector<float> block_inputs;
+    std::vector<std::uint32_t> block_entries;
   };
   std::vector<Group> groups;
-  int palette_entries = 0;  // skin joints + 1 identity (for unweighted vertices); 1 when rigid
+  int palette_entries = 0;     // skin joints + 1 identity (for unweighted vertices); 1 when rigid
+  bool block_skinned = false;  // some group has shared blocks (Group::shared)
   struct Target {
     std::vector<float> positions, normals;  // deltas in prepared order, or empty
   };
@@ -763,7 +942,7 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
     }
     // Group by influence count, keeping mesh order inside a group (memory locality).
     for (int k = 1; k <= kMaxInfluences; ++k) {
-      Prepared::Group group{k, order.size(), 0, {}, {}};
+      Prepared::Group group{k, order.size(), 0, {}, {}, 0, {}, {}, {}};
       for (std::size_t v = 0; v < p.count; ++v) {
         if (static_cast<int>(influences[v].size()) != k) continue;
         order.push_back(static_cast<std::uint32_t>(v));
@@ -794,6 +973,41 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
       gather(target.normal_deltas, -0.0f, t.normals);
       p.targets.push_back(std::move(t));
     }
+    // Blocks (skin_blocks) for positions alone, and for meshes without morph targets, whose
+    // deltas the blocks do not add. Not at one influence, which its stores bound.
+    if (!normals && mesh.skinned() && mesh.targets.empty())
+      for (Prepared::Group& g : p.groups) {
+        const int k = g.influences;
+        g.first_block = (g.begin + kBlock - 1) / kBlock;
+        const std::size_t end_block = g.end / kBlock;
+        if (k < 2 || end_block <= g.first_block) continue;
+        const std::size_t blocks = end_block - g.first_block;
+        g.shared.assign(blocks, 0);
+        g.block_inputs.assign(blocks * (3 + k) * kBlock, 0.0f);
+        g.block_entries.assign(blocks * k, 0);
+        for (std::size_t b = 0; b < blocks; ++b) {
+          const std::size_t first = kBlock * (g.first_block + b);  // prepared vertex
+          const std::uint32_t* entries = g.entries.data() + k * (first - g.begin);
+          const float* weights = g.weights.data() + k * (first - g.begin);
+          if (!one_joint_set(entries, k)) continue;
+          g.shared[b] = 1;
+          p.block_skinned = true;
+          block_vertices_ += kBlock;
+          // The block's joints in increasing order, each lane's weights in that order.
+          std::uint32_t* joints = g.block_entries.data() + k * b;
+          sorted_entries(entries, k, joints);
+          float* in = g.block_inputs.data() + (3 + k) * kBlock * b;
+          for (std::size_t l = 0; l < kBlock; ++l) {
+            for (std::size_t c = 0; c < 3; ++c)
+              in[kBlock * c + l] = p.positions[3 * (first + l) + c];
+            for (int i = 0; i < k; ++i) {
+              const auto slot = std::lower_bound(joints, joints + k, entries[k * l + i]) - joints;
+              in[kBlock * (3 + slot) + l] = weights[k * l + i];
+            }
+          }
+          for (int i = 0; i < k; ++i) joints[i] = joints[i] / kEntry * kBlockEntry;
+        }
+      }
     for (std::size_t begin = 0; begin < p.count; begin += chunk_size)
       chunks_.push_back(
           {static_cast<int>(meshes_.size()), begin, std::min(p.count, begin + chunk_size)});
@@ -847,6 +1061,14 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
     }
     out[f].positions.resize(vertices_);
     out[f].normals.resize(normals_ ? vertices_ : 0);
+  }
+  for (FrameInput& input : inputs_) {
+    input.block_palettes.assign(input.palettes.size(), {});
+    for (std::size_t m = 0; m < meshes_.size(); ++m) {
+      const std::size_t slot = palette_slot(m);
+      if (meshes_[m].block_skinned && input.block_palettes[slot].empty())
+        splat_palette(input.palettes[slot], input.block_palettes[slot]);
+    }
   }
   // Each frame's palettes interleaved with the next frame's, for the passes that skin both.
   for (std::size_t f = 0; f + 1 < poses.size(); ++f)
@@ -934,7 +1156,47 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
     span.normals_from_skin = inputs[0].normals_from_skin[slot] != 0;
     span.outputs = p.outputs.data() + begin;
     span.count = end - begin;
-    skin_kernel(kernel_, group.influences, normals_, span);
+    if (group.shared.empty()) {
+      skin_kernel(kernel_, group.influences, normals_, span);
+      continue;
+    }
+    // The span's runs of shared blocks in blocks, the vertices between them as before.
+    auto vertices = [&](std::size_t from, std::size_t to) {
+      if (to <= from) return;
+      Span part = span;
+      part.entries += k * (from - begin);
+      part.weights += k * (from - begin);
+      part.positions += 3 * (from - begin);
+      part.outputs += from - begin;
+      part.count = to - from;
+      skin_kernel(kernel_, group.influences, normals_, part);
+    };
+    Blocks blocks{};
+    blocks.frames = count;
+    for (int f = 0; f < count; ++f) {
+      blocks.palettes[f] = inputs[f].block_palettes[slot].data();
+      blocks.out_positions[f] = span.out_positions[f];
+    }
+    const std::size_t last_block = group.first_block + group.shared.size();
+    std::size_t done = begin;  // vertices before it are skinned
+    for (std::size_t b = std::max(group.first_block, (begin + kBlock - 1) / kBlock);
+         b < last_block && kBlock * (b + 1) <= end; ++b) {
+      if (!group.shared[b - group.first_block]) continue;
+      std::size_t run_end = b + 1;
+      while (run_end < last_block && kBlock * (run_end + 1) <= end &&
+             group.shared[run_end - group.first_block])
+        ++run_end;
+      vertices(done, kBlock * b);
+      const std::size_t i = b - group.first_block;
+      blocks.inputs = group.block_inputs.data() + (3 + k) * kBlock * i;
+      blocks.entries = group.block_entries.data() + k * i;
+      blocks.outputs = p.outputs.data() + kBlock * b;
+      blocks.count = run_end - b;
+      skin_blocks_kernel(kernel_, group.influences, blocks);
+      done = kBlock * run_end;
+      b = run_end;  // not shared, or past the span
+    }
+    vertices(done, end);
   }
 }
 

@@ -13,6 +13,8 @@
 // two consecutive frames share one pass over a chunk's inputs, on a palette that interleaves the
 // two frames' matrices so that each vector holds a column of both. Morph targets are added as
 // the kernel loads each vertex: one multiply-add per active target, for both frames of a pass.
+// Positions alone, of meshes without morph targets, take blocks where eight vertices of a group
+// share their joints: one vertex per lane, each joint's matrix rows times the eight vertices.
 #pragma once
 
 #include <cstdint>
@@ -53,6 +55,9 @@ class FastSkinner {
   ~FastSkinner();
 
   std::size_t vertices() const { return vertices_; }
+  // How many of them are skinned eight at a time, in blocks that share one joint set (positions
+  // alone, meshes without morph targets: fast_skinner.cpp, skin_blocks).
+  std::size_t block_vertices() const { return block_vertices_; }
   CpuKernel kernel() const { return kernel_; }
 
   // Starts skinning one frame per pose into `out` (resized to poses.size()) and returns; `poses`
@@ -69,7 +74,7 @@ class FastSkinner {
   ThreadPool& pool_;
   bool normals_;
   CpuKernel kernel_;
-  std::size_t vertices_ = 0;
+  std::size_t vertices_ = 0, block_vertices_ = 0;
   std::vector<Prepared> meshes_;
   struct Chunk {
     int mesh;
@@ -82,6 +87,8 @@ class FastSkinner {
   struct FrameInput {
     std::vector<std::vector<float>> palettes;
     std::vector<std::vector<float>> pair_palettes;  // each interleaved with the next frame's
+    // The same rows as eight-float splats, for the slots of meshes skinned in blocks (or empty).
+    std::vector<std::vector<float>> block_palettes;
     std::vector<char> normals_from_skin;
     std::vector<std::vector<std::pair<int, float>>> targets;
   };

@@ -362,6 +362,97 @@ TEST(FastSkinner, ThePoolsSizeDoesNotChangeTheResult) {
   }
 }
 
+// 20,160 vertices over a chain of eight joints that bend: runs of 40 vertices bound to 2, 3, ...
+// 8 joints in turn, each run's joints its own (where the count leaves room), each vertex naming
+// them in its own order (rotated) with its own weights. In every run one vertex takes other
+// joints and one names a joint twice, so that the blocks around them do not share one set.
+Scene shared_joint_sheet() {
+  constexpr int kJoints = 8, kRun = 40;
+  Scene scene = bending_sheet(0);
+  Skin& skin = scene.skins[0];
+  Clip& clip = scene.clips[0];
+  for (int j = static_cast<int>(skin.joints.size()); j < kJoints; ++j) {
+    Node node;
+    node.name = fmt::format("j{}", j);
+    node.parent = j - 1;
+    node.rest.translation = glm::dvec3(0, 1.0, 0);
+    scene.nodes[j - 1].children.push_back(j);
+    scene.nodes.push_back(node);
+    skin.joints.push_back(j);
+    skin.inverse_bind.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(0, -float(j), 0)));
+    Channel channel;
+    channel.node = j;
+    channel.path = ChannelPath::kRotation;
+    channel.times = {0.0f, 1.0f};
+    const glm::quat q = glm::angleAxis(0.2f * float(j), glm::normalize(glm::vec3(2, 0, 1)));
+    channel.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
+    clip.channels.push_back(channel);
+  }
+  Mesh& mesh = scene.meshes[0];
+  mesh.normals.clear();
+  for (std::size_t v = 0; v < 20160; ++v) {
+    const std::size_t run = v / kRun, at = v % kRun;
+    const int influences = 2 + static_cast<int>(run % 7);
+    int base = static_cast<int>(run / 7) % (kJoints - influences + 1);
+    if (at == 13) base = (base + 1) % (kJoints - influences + 1);
+    mesh.positions.emplace_back(float(v % 100) / 100, 8.0f * float(v) / 20160,
+                                0.1f * float(at % 3));
+    std::array<std::uint16_t, kMaxInfluences> joints{};
+    std::array<float, kMaxInfluences> weights{};
+    for (int i = 0; i < influences; ++i) {
+      joints[i] = static_cast<std::uint16_t>(base + (i + v) % influences);
+      weights[i] = 1.0f + float((v * 7 + 3 * i) % 5);
+    }
+    if (at == 27) joints[1] = joints[0];
+    mesh.joints.push_back(joints);
+    mesh.weights.push_back(weights);
+  }
+  return scene;
+}
+
+// Positions of meshes without morph targets go through blocks of eight vertices that share one
+// joint set (fast_skinner.cpp, skin_blocks), the vertices between blocks through the per-vertex
+// loops: together they must match the reference, give each frame the bits of skinning it alone,
+// and give every pool's chunks the same bits. A block that took a wrong lane's weight, joint
+// order or output fails the first.
+TEST(FastSkinner, BlocksOfSharedJointsMatchTheReference) {
+  const Scene scene = shared_joint_sheet();
+  std::vector<Pose> poses;
+  for (int f = 0; f < 7; ++f) poses.push_back(sample_clip(scene, scene.clips[0], f / 6.0));
+  for (CpuKernel kernel : supported_cpu_kernels()) {
+    SCOPED_TRACE(cpu_kernel_name(kernel));
+    std::vector<FrameVertices> first;
+    for (int threads : {1, 2, 3}) {
+      SCOPED_TRACE(fmt::format("{} threads", threads));
+      ThreadPool pool(threads);
+      FastSkinner skinner(scene, all_meshes(scene), /*normals=*/false, pool, kernel);
+      // Most vertices are in blocks; those near the odd vertices and the runs' ends are not.
+      EXPECT_GT(skinner.block_vertices(), skinner.vertices() / 2);
+      EXPECT_LT(skinner.block_vertices(), skinner.vertices());
+      if (threads == 1) {
+        const TogetherAndAlone frames = skin_together_and_alone(skinner, poses);
+        expect_together_as_alone(scene, poses, frames, false);
+        first = frames.together;
+        continue;
+      }
+      std::vector<FrameVertices> out;
+      skinner.start(poses, out);
+      skinner.wait();
+      ASSERT_EQ(out.size(), first.size());
+      for (size_t f = 0; f < out.size(); ++f)
+        EXPECT_TRUE(same_bits(out[f].positions, first[f].positions)) << "frame " << f;
+    }
+    // With normals, or with a morph target, no block is taken.
+    ThreadPool pool(1);
+    EXPECT_EQ(FastSkinner(scene, all_meshes(scene), true, pool, kernel).block_vertices(), 0u);
+    Scene morphed = scene;
+    MorphTarget target;
+    target.position_deltas.assign(morphed.meshes[0].positions.size(), glm::vec3(0, 0, 1));
+    morphed.meshes[0].targets.push_back(target);
+    EXPECT_EQ(FastSkinner(morphed, all_meshes(morphed), false, pool, kernel).block_vertices(), 0u);
+  }
+}
+
 // Vertices in runs of 1, 2, 3, 4, 5, 7, 9 and 12 in turn, run r bound to 1 + r % 4 joints: each
 // group holds runs of two lengths, some of four vertices or more, at every offset.
 int influences_in_runs(std::size_t v) {
@@ -551,41 +642,54 @@ TEST(FastSkinner, PicksTheBestKernelAndRefusesOneTheCpuLacks) {
 // asset: together they hold vertices of 1 to 8 influences, morph targets and rigid meshes.
 class FastSkinnerKernel : public testing::TestWithParam<CpuKernel> {};
 
+// With normals every vertex takes the per-vertex loops; positions alone take blocks of eight
+// vertices that share their joints wherever a mesh has them (most of CesiumMan's and Fox's).
 TEST_P(FastSkinnerKernel, EveryFrameOfEveryClipOfEverySharedAssetMatchesTheReference) {
   SKIP_WITHOUT_SHARED_ASSETS();
   if (!cpu_runs(GetParam())) GTEST_SKIP() << "this CPU lacks " << cpu_kernel_name(GetParam());
   ThreadPool pool(2);
   int frames = 0;
+  std::size_t block_vertices = 0;
   for (const auto& file : test::loadable_shared_assets()) {
     SCOPED_TRACE(file.string());
     Diagnostics diagnostics;
     const Scene scene = load_scene(file.string(), diagnostics);
-    FastSkinner skinner(scene, all_meshes(scene), /*normals=*/true, pool, GetParam());
-    Agreement worst;
-    for (size_t c = 0; c < std::max<size_t>(1, scene.clips.size()); ++c) {
-      std::vector<Pose> poses;
-      if (scene.clips.empty()) {
-        poses.push_back(rest_pose(scene));
-      } else {
-        const FrameRange range = select_frames(scene, std::to_string(c), 30.0, "").range;
-        for (int f : test::checked_frames(range))
-          poses.push_back(sample_clip(scene, scene.clips[c], range.time(f)));
+    for (bool normals : {true, false}) {
+      SCOPED_TRACE(fmt::format("normals {}", normals));
+      FastSkinner skinner(scene, all_meshes(scene), normals, pool, GetParam());
+      block_vertices += skinner.block_vertices();
+      Agreement worst;
+      for (size_t c = 0; c < std::max<size_t>(1, scene.clips.size()); ++c) {
+        std::vector<Pose> poses;
+        if (scene.clips.empty()) {
+          poses.push_back(rest_pose(scene));
+        } else {
+          const FrameRange range = select_frames(scene, std::to_string(c), 30.0, "").range;
+          for (int f : test::checked_frames(range))
+            poses.push_back(sample_clip(scene, scene.clips[c], range.time(f)));
+        }
+        std::vector<FrameVertices> out;
+        skinner.start(poses, out);
+        skinner.wait();
+        for (size_t f = 0; f < poses.size(); ++f, ++frames) {
+          const Agreement a = compare(scene, poses[f], out[f]);
+          worst.position = std::max(worst.position, a.position);
+          worst.normal = std::max(worst.normal, a.normal);
+        }
       }
-      std::vector<FrameVertices> out;
-      skinner.start(poses, out);
-      skinner.wait();
-      for (size_t f = 0; f < poses.size(); ++f, ++frames) {
-        const Agreement a = compare(scene, poses[f], out[f]);
-        worst.position = std::max(worst.position, a.position);
-        worst.normal = std::max(worst.normal, a.normal);
-      }
+      EXPECT_LE(worst.position, 1e-6);
+      EXPECT_LE(worst.normal, 1e-4);
+      if (normals)
+        std::printf("%s: fast vs reference %.2e of the diagonal, normals %.2e\n",
+                    file.filename().string().c_str(), worst.position, worst.normal);
+      else
+        std::printf("%s, positions alone: %.2e of the diagonal, %zu of %zu vertices in blocks\n",
+                    file.filename().string().c_str(), worst.position, skinner.block_vertices(),
+                    skinner.vertices());
     }
-    EXPECT_LE(worst.position, 1e-6);
-    EXPECT_LE(worst.normal, 1e-4);
-    std::printf("%s: fast vs reference %.2e of the diagonal, normals %.2e\n",
-                file.filename().string().c_str(), worst.position, worst.normal);
   }
-  EXPECT_GT(frames, 1000 / test::checked_frame_stride());
+  EXPECT_GT(frames, 2 * 1000 / test::checked_frame_stride());
+  EXPECT_GT(block_vertices, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Kernels, FastSkinnerKernel,
