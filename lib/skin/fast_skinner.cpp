@@ -1160,7 +1160,7 @@ void FastSkinner::skin_chunk(const Chunk& chunk, const FrameInput* inputs, Frame
       skin_kernel(kernel_, group.influences, normals_, span);
       continue;
     }
-    // The span's runs of shared blocks in blocks, the vertices between them as before.
+    // Runs of shared blocks go to skin_blocks, the vertices between them to the per-vertex loops.
     auto vertices = [&](std::size_t from, std::size_t to) {
       if (to <= from) return;
       Span part = span;

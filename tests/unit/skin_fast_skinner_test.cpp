@@ -279,17 +279,17 @@ int cycling_influences(std::size_t v) {
   return 1 + static_cast<int>(v % 4);
 }
 
-// A side x side sheet of vertices over a chain of four joints that bend, vertex v bound to
+// A side x side sheet of vertices over a chain of `joints` joints that bend, vertex v bound to
 // influences(v) of them (1 to 4), with normals, so that chunk boundaries fall inside groups.
-Scene bending_sheet(int side, int (*influences_of)(std::size_t) = cycling_influences) {
-  constexpr int kJoints = 4;
+Scene bending_sheet(int side, int (*influences_of)(std::size_t) = cycling_influences,
+                    int joints = 4) {
   Scene scene;
   scene.source = "bending sheet";
   Skin skin;
   Clip clip;
   clip.name = "bend";
   clip.duration = 1.0f;
-  for (int j = 0; j < kJoints; ++j) {
+  for (int j = 0; j < joints; ++j) {
     Node node;
     node.name = fmt::format("j{}", j);
     node.parent = j - 1;
@@ -368,26 +368,7 @@ TEST(FastSkinner, ThePoolsSizeDoesNotChangeTheResult) {
 // joints and one names a joint twice, so that the blocks around them do not share one set.
 Scene shared_joint_sheet() {
   constexpr int kJoints = 8, kRun = 40;
-  Scene scene = bending_sheet(0);
-  Skin& skin = scene.skins[0];
-  Clip& clip = scene.clips[0];
-  for (int j = static_cast<int>(skin.joints.size()); j < kJoints; ++j) {
-    Node node;
-    node.name = fmt::format("j{}", j);
-    node.parent = j - 1;
-    node.rest.translation = glm::dvec3(0, 1.0, 0);
-    scene.nodes[j - 1].children.push_back(j);
-    scene.nodes.push_back(node);
-    skin.joints.push_back(j);
-    skin.inverse_bind.push_back(glm::translate(glm::mat4(1.0f), glm::vec3(0, -float(j), 0)));
-    Channel channel;
-    channel.node = j;
-    channel.path = ChannelPath::kRotation;
-    channel.times = {0.0f, 1.0f};
-    const glm::quat q = glm::angleAxis(0.2f * float(j), glm::normalize(glm::vec3(2, 0, 1)));
-    channel.values = {glm::vec4(0, 0, 0, 1), glm::vec4(q.x, q.y, q.z, q.w)};
-    clip.channels.push_back(channel);
-  }
+  Scene scene = bending_sheet(0, cycling_influences, kJoints);
   Mesh& mesh = scene.meshes[0];
   mesh.normals.clear();
   for (std::size_t v = 0; v < 20160; ++v) {
