@@ -776,9 +776,8 @@ void sorted_entries(const std::uint32_t* entries, int count, std::uint32_t* sort
 }
 
 // Whether eight prepared vertices, each `influences` joint offsets (Span::entries), name the
-// same joints, in whatever order, none twice.
-bool one_joint_set(const std::uint32_t* entries, int influences) {
-  std::uint32_t first[kMaxInfluences];
+// same joints, in whatever order, none twice; `first` gets the first vertex's in increasing order.
+bool one_joint_set(const std::uint32_t* entries, int influences, std::uint32_t* first) {
   sorted_entries(entries, influences, first);
   if (std::adjacent_find(first, first + influences) != first + influences) return false;
   for (std::size_t v = 1; v < kBlock; ++v) {
@@ -806,15 +805,14 @@ struct FastSkinner::Prepared {
     // The blocks of kBlock prepared vertices (prepared vertex kBlock * b on; chunks start at
     // multiples of kBlock, so none splits a block) that lie in this group and share one joint set,
     // from block first_block on: per block whether it does (shared), and if so its Blocks::inputs
-    // and Blocks::entries. Empty unless the mesh takes blocks (block_skinned).
+    // and Blocks::entries. Empty unless the mesh takes blocks.
     std::size_t first_block = 0;
     std::vector<char> shared;
     std::vector<float> block_inputs;
     std::vector<std::uint32_t> block_entries;
   };
   std::vector<Group> groups;
-  int palette_entries = 0;     // skin joints + 1 identity (for unweighted vertices); 1 when rigid
-  bool block_skinned = false;  // some group has shared blocks (Group::shared)
+  int palette_entries = 0;  // skin joints + 1 identity (for unweighted vertices); 1 when rigid
   struct Target {
     std::vector<float> positions, normals;  // deltas in prepared order, or empty
   };
@@ -989,13 +987,14 @@ FastSkinner::FastSkinner(const Scene& scene, const std::vector<int>& meshes, boo
           const std::size_t first = kBlock * (g.first_block + b);  // prepared vertex
           const std::uint32_t* entries = g.entries.data() + k * (first - g.begin);
           const float* weights = g.weights.data() + k * (first - g.begin);
-          if (!one_joint_set(entries, k)) continue;
-          g.shared[b] = 1;
-          p.block_skinned = true;
-          block_vertices_ += kBlock;
           // The block's joints in increasing order, each lane's weights in that order.
           std::uint32_t* joints = g.block_entries.data() + k * b;
-          sorted_entries(entries, k, joints);
+          if (!one_joint_set(entries, k, joints)) continue;
+          g.shared[b] = 1;
+          block_vertices_ += kBlock;
+          const auto slot = static_cast<std::size_t>(mesh.skin);  // palette_slot of a skinned mesh
+          if (std::find(block_slots_.begin(), block_slots_.end(), slot) == block_slots_.end())
+            block_slots_.push_back(slot);
           float* in = g.block_inputs.data() + (3 + k) * kBlock * b;
           for (std::size_t l = 0; l < kBlock; ++l) {
             for (std::size_t c = 0; c < 3; ++c)
@@ -1063,12 +1062,9 @@ void FastSkinner::start(const std::vector<Pose>& poses, std::vector<FrameVertice
     out[f].normals.resize(normals_ ? vertices_ : 0);
   }
   for (FrameInput& input : inputs_) {
-    input.block_palettes.assign(input.palettes.size(), {});
-    for (std::size_t m = 0; m < meshes_.size(); ++m) {
-      const std::size_t slot = palette_slot(m);
-      if (meshes_[m].block_skinned && input.block_palettes[slot].empty())
-        splat_palette(input.palettes[slot], input.block_palettes[slot]);
-    }
+    input.block_palettes.resize(input.palettes.size());
+    for (std::size_t slot : block_slots_)
+      splat_palette(input.palettes[slot], input.block_palettes[slot]);
   }
   // Each frame's palettes interleaved with the next frame's, for the passes that skin both.
   for (std::size_t f = 0; f + 1 < poses.size(); ++f)

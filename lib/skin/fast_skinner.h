@@ -81,6 +81,8 @@ class FastSkinner {
     std::size_t begin, end;
   };
   std::vector<Chunk> chunks_;
+  // The palette slots of meshes skinned in blocks, each once: start() splats their palettes.
+  std::vector<std::size_t> block_slots_;
   // Per frame of the running batch: the palettes (per skin, then per rigid mesh), whether each
   // palette's normals may come from its skin matrices, and every prepared mesh's active morph
   // targets.
